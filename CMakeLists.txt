@@ -1,0 +1,48 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.20)
+# FindHDF5 needs the C language enabled (REFERENCE.md, build facts).
+project(demcal VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# No -ffast-math and no -march=native: results must be bit-identical across runs, thread counts
+# and machines of the same kind.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(DEMCAL_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
+include(CTest)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PNG REQUIRED)
+
+add_library(demcal_warnings INTERFACE)
+target_compile_options(demcal_warnings INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)
+
+# Git revision stored as an attribute in every HDF5 result.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE DEMCAL_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DEMCAL_GIT_REV)
+  set(DEMCAL_GIT_REV "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(estimator)
+add_subdirectory(calib)
+add_subdirectory(cli)
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

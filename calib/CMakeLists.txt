@@ -1,0 +1,1 @@
+# dem::calib — see issue 4

@@ -1,0 +1,5 @@
+add_executable(demcal
+  main.cpp
+  output.cpp
+)
+target_link_libraries(demcal PRIVATE dem::util dem::io CLI11::CLI11 nlohmann_json::nlohmann_json demcal_warnings)

@@ -1,0 +1,19 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Each CLI command lives in cli/commands/<name>.cpp and registers itself on the app here. A command
+/// only parses flags, builds the library's options, calls the library and writes output; it sets
+/// `exit_code` (0 ok). Bad input is thrown as dem::InputError and mapped to exit code 2 by main().
+#include <CLI/CLI.hpp>
+
+namespace demcal::cli {
+
+struct CommandContext {
+  int exit_code = 0;
+};
+
+void add_simulate_command(CLI::App& app, CommandContext& ctx);
+void add_estimator_command(CLI::App& app, CommandContext& ctx);
+void add_calibrate_command(CLI::App& app, CommandContext& ctx);
+void add_savings_command(CLI::App& app, CommandContext& ctx);
+
+}  // namespace demcal::cli

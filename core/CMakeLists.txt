@@ -1,0 +1,19 @@
+# dem::util — errors, CSV, mix tables (no physics, no HDF5): used by every library.
+add_library(demcal_util
+  src/error.cpp
+  src/csv.cpp
+  src/mix.cpp
+)
+add_library(dem::util ALIAS demcal_util)
+target_include_directories(demcal_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(demcal_util PRIVATE DEMCAL_DATA_DIR="${CMAKE_SOURCE_DIR}/datasets")
+target_link_libraries(demcal_util PRIVATE demcal_warnings)
+
+# dem::io — the only target that links HDF5.
+add_library(demcal_io
+  src/io/h5.cpp
+)
+add_library(dem::io ALIAS demcal_io)
+target_include_directories(demcal_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${HDF5_INCLUDE_DIRS})
+target_link_libraries(demcal_io PUBLIC demcal_util ${HDF5_C_LIBRARIES} PRIVATE demcal_warnings)
+target_compile_definitions(demcal_io PUBLIC ${HDF5_DEFINITIONS})

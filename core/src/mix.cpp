@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: MIT
+#include "dem/mix.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "dem/error.hpp"
+#include "dem/units.hpp"
+
+namespace dem {
+
+std::optional<Aggregate> parse_aggregate(std::string_view s) {
+  if (s == "gravel") return Aggregate::Gravel;
+  if (s == "crushed") return Aggregate::Crushed;
+  if (s == "lightweight") return Aggregate::Lightweight;
+  return std::nullopt;
+}
+
+std::optional<Grading> parse_grading(std::string_view s) {
+  if (s == "A") return Grading::A;
+  if (s == "C") return Grading::C;
+  if (s == "N") return Grading::N;
+  return std::nullopt;
+}
+
+std::string_view to_string(Aggregate a) {
+  switch (a) {
+    case Aggregate::Gravel: return "gravel";
+    case Aggregate::Crushed: return "crushed";
+    case Aggregate::Lightweight: return "lightweight";
+  }
+  return "?";
+}
+
+std::string_view to_string(Grading g) {
+  switch (g) {
+    case Grading::A: return "A";
+    case Grading::C: return "C";
+    case Grading::N: return "N";
+  }
+  return "?";
+}
+
+std::optional<std::pair<double, double>> parse_fraction_column(std::string_view name) {
+  constexpr std::string_view kPrefix = "frac_";
+  if (name.substr(0, kPrefix.size()) != kPrefix) return std::nullopt;
+  name.remove_prefix(kPrefix.size());
+  const auto us = name.find('_');
+  if (us == std::string_view::npos) return std::nullopt;
+  const auto lo = parse_number(name.substr(0, us));
+  const auto hi = parse_number(name.substr(us + 1));
+  if (!lo || !hi || *lo < 0.0 || !(*hi > *lo)) return std::nullopt;
+  return std::pair{*lo, *hi};
+}
+
+const Mix& MixTable::find(std::string_view name) const {
+  for (const Mix& m : mixes)
+    if (m.name == name) return m;
+  std::string known;
+  for (const Mix& m : mixes) known += (known.empty() ? "" : ", ") + ("\"" + m.name + "\"");
+  throw InputError(location(source, 0) + ": unknown mix \"" + std::string(name) + "\"; known mixes: " + known);
+}
+
+MixTable load_mix_table(const std::filesystem::path& path) {
+  MixTable t;
+  t.source = path;
+  t.table = read_csv(path);
+  const CsvTable& csv = t.table;
+  const std::size_t c_name = csv.require_column("name");
+  const std::size_t c_agg = csv.require_column("aggregate");
+  const std::size_t c_grad = csv.require_column("grading");
+  const std::size_t c_rho = csv.require_column("density_kg_m3");
+  const std::size_t c_fc = csv.require_column("fc_mpa");
+  const auto c_pb = csv.column("pb_strength_mpa");
+  std::vector<std::pair<std::size_t, std::pair<double, double>>> frac_cols;
+  for (std::size_t c = 0; c < csv.header.size(); ++c) {
+    if (csv.header[c].rfind("frac_", 0) != 0) continue;
+    const auto range = parse_fraction_column(csv.header[c]);
+    if (!range)
+      throw InputError(location(path, csv.header_line, csv.header[c]) +
+                       ": fraction columns must be named frac_<lower mm>_<upper mm> with lower < upper");
+    frac_cols.emplace_back(c, *range);
+  }
+  if (frac_cols.empty())
+    throw InputError(location(path, csv.header_line) + ": no grading columns (frac_<lower mm>_<upper mm>)");
+  std::sort(frac_cols.begin(), frac_cols.end(),
+            [](const auto& a, const auto& b) { return a.second.first < b.second.first; });
+  for (std::size_t k = 1; k < frac_cols.size(); ++k)
+    if (frac_cols[k].second.first < frac_cols[k - 1].second.second - 1e-12)
+      throw InputError(location(path, csv.header_line, csv.header[frac_cols[k].first]) +
+                       ": sieve fraction overlaps " + csv.header[frac_cols[k - 1].first]);
+
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    Mix m;
+    m.line = csv.line_numbers[r];
+    m.name = csv.text(r, c_name);
+    if (m.name.empty()) csv.fail(r, c_name, "empty mix name");
+    for (const Mix& other : t.mixes)
+      if (other.name == m.name) csv.fail(r, c_name, "duplicated mix name \"" + m.name + "\"");
+    const auto agg = parse_aggregate(csv.text(r, c_agg));
+    if (!agg) csv.fail(r, c_agg, "unknown aggregate '" + csv.text(r, c_agg) + "' (gravel|crushed|lightweight)");
+    m.aggregate = *agg;
+    const auto grad = parse_grading(csv.text(r, c_grad));
+    if (!grad) csv.fail(r, c_grad, "unknown grading '" + csv.text(r, c_grad) + "' (A|C|N)");
+    m.grading = *grad;
+    double sum = 0.0;
+    for (const auto& [c, range] : frac_cols) {
+      const double pct = csv.non_negative(r, c);
+      if (pct > 100.0) csv.fail(r, c, "mass fraction " + csv.text(r, c) + " % exceeds 100 %");
+      sum += pct;
+      m.fractions.push_back({range.first * units::kMillimetre, range.second * units::kMillimetre, pct});
+    }
+    if (std::abs(sum - 100.0) > 0.5)
+      throw InputError(location(path, m.line, "frac_*") + ": grading fractions sum to " + std::to_string(sum) +
+                       " %, expected 100 %");
+    m.density_kg_m3 = csv.positive(r, c_rho);
+    m.fc_pa = csv.positive(r, c_fc) * units::kMPa;
+    if (c_pb && !csv.text(r, *c_pb).empty()) m.pb_strength_pa = csv.positive(r, *c_pb) * units::kMPa;
+    t.mixes.push_back(std::move(m));
+  }
+  return t;
+}
+
+std::filesystem::path bundled_mix_table() {
+  if (const char* env = std::getenv("DEMCAL_DATA_DIR")) return std::filesystem::path(env) / "no_fines_concrete.csv";
+  return std::filesystem::path(DEMCAL_DATA_DIR) / "no_fines_concrete.csv";
+}
+
+}  // namespace dem
