@@ -17,3 +17,17 @@ add_library(dem::io ALIAS demcal_io)
 target_include_directories(demcal_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${HDF5_INCLUDE_DIRS})
 target_link_libraries(demcal_io PUBLIC demcal_util ${HDF5_C_LIBRARIES} PRIVATE demcal_warnings)
 target_compile_definitions(demcal_io PUBLIC ${HDF5_DEFINITIONS})
+
+# dem::core — the DEM physics: particles, contacts, parallel bonds, walls, genesis, virtual tests.
+add_library(demcal_core
+  src/particles.cpp
+  src/material.cpp
+  src/bonds.cpp
+  src/neighbor_list.cpp
+  src/system.cpp
+  src/grading.cpp
+  src/genesis.cpp
+)
+add_library(dem::core ALIAS demcal_core)
+target_include_directories(demcal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE demcal_warnings)

@@ -12,3 +12,4 @@ endfunction()
 
 dem_test(core/csv dem::util)
 dem_test(core/h5 dem::io)
+dem_test(core/two_sphere dem::core)

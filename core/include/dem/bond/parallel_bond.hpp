@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Linear parallel bond (Potyondy & Cundall 2004, eqs. 4-12; REFERENCE.md "Bonded-particle model").
+#include <cmath>
+#include <cstdint>
+
+#include "dem/contact/pair_geometry.hpp"
+#include "dem/material.hpp"
+#include "dem/units.hpp"
+
+namespace dem::bond {
+
+enum class BondStatus : std::uint8_t { Intact = 0, BrokenTension = 1, BrokenShear = 2 };
+
+/// Cross-section of a bond of radius Rb: A = pi Rb^2, I = pi Rb^4 / 4, J = pi Rb^4 / 2.
+struct BondSection {
+  double radius_m, area_m2, inertia_m4, polar_m4;
+};
+
+inline BondSection bond_section(const ParallelBondParams& p, double ri, double rj) {
+  const double rb = p.radius_multiplier * (ri < rj ? ri : rj);
+  const double a = units::kPi * rb * rb;
+  const double i = 0.25 * units::kPi * rb * rb * rb * rb;
+  return {rb, a, i, 2.0 * i};
+}
+
+/// Normal stiffness per unit area kn_bar = E_bar / (Ri + Rj) (PFC linear pbond deformability).
+inline double bond_normal_stiffness_per_area(const ParallelBondParams& p, double ri, double rj) {
+  return p.effective_modulus_pa / (ri + rj);
+}
+
+/// State carried by a bond, all acting on end i (end j gets the opposite force and moments).
+struct BondState {
+  double normal_force_n = 0.0;  ///< tension positive, total form: kn_bar A (d - d0)
+  Vec3 shear_force_n;           ///< in the contact plane
+  double twist_moment_nm = 0.0; ///< about n
+  Vec3 bend_moment_nm;          ///< in the contact plane
+};
+
+struct BondStrength {
+  double tensile_pa, cohesion_pa;
+};
+
+/// Peak stresses at the bond periphery: sigma = Fn/A + beta |Mb| Rb / I (tension positive),
+/// tau = |Fs|/A + beta |Mt| Rb / J (Potyondy & Cundall 2004 eq. 9).
+struct BondStress {
+  double sigma_pa, tau_pa, sigma_n_pa;
+};
+
+inline BondStress bond_stress(const ParallelBondParams& p, const BondSection& s, const BondState& b) {
+  const double sn = b.normal_force_n / s.area_m2;
+  return {sn + p.moment_factor * norm(b.bend_moment_nm) * s.radius_m / s.inertia_m4,
+          norm(b.shear_force_n) / s.area_m2 + p.moment_factor * std::fabs(b.twist_moment_nm) * s.radius_m / s.polar_m4,
+          sn};
+}
+
+/// Advances a bond by one step and checks its strength. Returns Intact, or the mode it broke in
+/// (tension: sigma >= sigma_c; shear: tau >= c - sigma_n tan(phi)); a broken bond's state is zeroed.
+/// Increments: dFs = -ks_bar A dUs, dMt = -ks_bar J dtheta_t, dMb = -kn_bar I dtheta_b (signs for the
+/// force/moment on end i, which the relative motion of j drags along).
+inline BondStatus update_bond(const ParallelBondParams& p, const BondSection& s, double kn_bar, double rest_distance_m,
+                              const BondStrength& strength, const contact::PairGeometry& g, BondState& b) {
+  const double ks_bar = kn_bar / p.stiffness_ratio;
+  const double dt = g.dt_s;
+  b.normal_force_n = kn_bar * s.area_m2 * (g.distance_m - rest_distance_m);
+  contact::rotate_into_plane(b.shear_force_n, g);
+  b.shear_force_n += g.tangential_velocity_mps * (ks_bar * s.area_m2 * dt);
+  const double twist = dot(g.relative_spin_radps, g.normal);
+  const Vec3 bend = g.relative_spin_radps - g.normal * twist;
+  b.twist_moment_nm += ks_bar * s.polar_m4 * twist * dt;
+  contact::rotate_into_plane(b.bend_moment_nm, g);
+  b.bend_moment_nm += bend * (kn_bar * s.inertia_m4 * dt);
+  const BondStress st = bond_stress(p, s, b);
+  BondStatus status = BondStatus::Intact;
+  if (st.sigma_pa >= strength.tensile_pa) {
+    status = BondStatus::BrokenTension;
+  } else if (st.tau_pa >= strength.cohesion_pa - st.sigma_n_pa * std::tan(p.friction_angle_rad)) {
+    status = BondStatus::BrokenShear;
+  }
+  if (status != BondStatus::Intact) b = BondState{};
+  return status;
+}
+
+/// Force on end i (normal + shear) and moment on end i (twist + bend, excluding lever-arm torques).
+inline Vec3 bond_force_on_i(const BondState& b, const contact::PairGeometry& g) {
+  return g.normal * b.normal_force_n + b.shear_force_n;
+}
+inline Vec3 bond_moment_on_i(const BondState& b, const contact::PairGeometry& g) {
+  return g.normal * b.twist_moment_nm + b.bend_moment_nm;
+}
+
+}  // namespace dem::bond

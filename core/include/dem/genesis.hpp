@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Specimen genesis after Potyondy & Cundall (2004) and seed 002: particles from the grading placed
+/// at half size in a rigid vessel, radius expansion to a target porosity, frictionless relaxation,
+/// servo-controlled walls to a low isotropic stress, floater removal, particle density set so the
+/// specimen matches the measured bulk density. Bonds are installed later (lab tests), so one packing
+/// serves any set of bond strengths.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/material.hpp"
+#include "dem/mix.hpp"
+#include "dem/vec3.hpp"
+
+namespace dem {
+
+enum class Shape { Cube, Cylinder };
+/// Particle-count levels for a 150 mm cube (other sizes keep the same particles per volume).
+enum class Resolution { Coarse, Normal, Fine };
+
+[[nodiscard]] std::optional<Resolution> parse_resolution(std::string_view s);  ///< coarse|normal|fine
+[[nodiscard]] std::string_view to_string(Resolution r);
+[[nodiscard]] std::string_view to_string(Shape s);
+/// Target particle count of a level for the 150 mm cube: 2,000 / 20,000 / 100,000.
+[[nodiscard]] double target_particles_150mm_cube(Resolution r);
+
+struct SpecimenGeometry {
+  Shape shape = Shape::Cube;
+  double width_m = 0.150;   ///< cube edge or cylinder diameter
+  double height_m = 0.150;
+  [[nodiscard]] double volume_m3() const;
+  [[nodiscard]] double cross_section_m2() const;
+};
+
+struct GenesisOptions {
+  SpecimenGeometry geometry;
+  Resolution resolution = Resolution::Coarse;
+  std::optional<double> target_particles;   ///< overrides the resolution level
+  std::optional<double> cutoff_m;           ///< lower size cut-off; default: chosen for the count
+  double max_size_ratio = 8.0;              ///< d_max / cut-off limit when the cut-off is chosen
+  double target_porosity = 0.36;            ///< of the initial radius expansion
+  double isotropic_stress_pa = 0.1e6;       ///< installed with servo walls (Potyondy & Cundall: low)
+  double isotropic_tolerance = 0.05;        ///< relative, on the mean wall stress
+  double equilibrium_ratio = 1e-3;          ///< mean unbalanced / mean contact force
+  int min_coordination = 3;                 ///< floaters: particles with fewer bond-able neighbours
+  double bond_gap_ratio = 0.1;              ///< bonds across gaps < ratio * smallest diameter (seed 002)
+  ContactParams contact;                    ///< stiffness used while packing (friction is set to 0)
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::function<void(const std::string& stage, double fraction)> progress;
+};
+
+/// An unbonded, relaxed packing inside its vessel (the object cached between calibration runs).
+struct Packing {
+  SpecimenGeometry geometry;       ///< nominal
+  Vec3 box_min_m, box_max_m;       ///< vessel after servo (cube); cylinder: radius in box_max_m.x
+  std::vector<Vec3> position_m;
+  std::vector<double> radius_m;
+  double vessel_volume_m3 = 0.0;   ///< at the end of genesis
+  double solid_volume_m3 = 0.0;    ///< sum of particle volumes
+  double porosity = 0.0;           ///< 1 - solid / vessel
+  double cutoff_m = 0.0;
+  double size_scale = 1.0;         ///< diameters scaled by this factor to meet the count (1 = true size)
+  double lumped_mass_percent = 0.0;
+  double bond_gap_m = 0.0;         ///< gap tolerance to use when bonding
+  std::uint64_t seed = 0;
+  std::size_t floaters_removed = 0;
+  std::uint64_t steps = 0;
+  double wall_seconds = 0.0;
+  double isotropic_stress_pa = 0.0;  ///< reached at the end of genesis
+  std::string key;                 ///< hash of everything the packing depends on (cache key)
+};
+
+/// Cache key of a packing: hash of grading, geometry, resolution/count, cut-off, porosity, stress,
+/// stiffness, tolerances and seed (not of the bond strengths or density, which do not change it).
+[[nodiscard]] std::string packing_key(const std::vector<SieveFraction>& fractions, const GenesisOptions& opt);
+
+/// Runs the genesis; throws RunError if the packing diverges, InputError for bad options.
+[[nodiscard]] Packing generate_packing(const std::vector<SieveFraction>& fractions, const GenesisOptions& opt);
+
+/// Particle density that gives the specimen the measured bulk density (mass = rho_bulk * V_vessel).
+[[nodiscard]] double particle_density_for(const Packing& p, double bulk_density_kg_m3);
+
+}  // namespace dem

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The DEM system: particles, walls, contacts and parallel bonds, advanced by explicit central
+/// differences (leapfrog) with local non-viscous damping (Cundall 1987; PFC). Interaction forces are
+/// computed per pair and gathered per particle in a fixed order, so results are bit-identical for
+/// any number of threads.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/bonds.hpp"
+#include "dem/material.hpp"
+#include "dem/neighbor_list.hpp"
+#include "dem/particles.hpp"
+#include "dem/wall.hpp"
+
+namespace dem {
+
+struct Energies {
+  double kinetic_j = 0.0;        ///< translational + rotational
+  double contact_strain_j = 0.0; ///< linear contacts (normal + shear springs)
+  double bond_strain_j = 0.0;    ///< intact parallel bonds
+  double wall_strain_j = 0.0;    ///< particle-wall springs
+  [[nodiscard]] double total() const { return kinetic_j + contact_strain_j + bond_strain_j + wall_strain_j; }
+};
+
+/// Why a run stopped early; empty when healthy.
+struct Health {
+  bool ok = true;
+  std::string message;
+};
+
+class System {
+ public:
+  Particles particles;
+  std::vector<Wall> walls;
+  MaterialParams material;
+  Bonds bonds;
+  Vec3 gravity_mps2;
+  double time_s = 0.0;
+  double dt_s = 0.0;
+  std::uint64_t steps = 0;
+  double skin_m = 0.0;  ///< Verlet skin; 0 = choose 0.2 * smallest radius at the first rebuild
+  int threads = 0;      ///< OpenMP threads; 0 = all available
+
+  /// Installs a bond between every pair whose gap is <= gap_tolerance_m (Potyondy & Cundall 2004:
+  /// bonds where the gap is below a tolerance). Strengths are drawn per bond from normal distributions
+  /// truncated at > 0 (redrawn), seeded by `seed`. Replaces any existing bonds. Returns the count.
+  std::size_t install_bonds(double gap_tolerance_m, std::uint64_t seed);
+
+  /// dt = safety * min over particles of sqrt(m / K_t) and sqrt(I / K_r), with K the sum of the
+  /// stiffnesses acting on the particle (contacts in overlap, intact bonds, walls). Particles with
+  /// fewer than `assumed_coordination` active links are given that many equal-size contacts.
+  [[nodiscard]] double critical_time_step(double safety = 0.5, int assumed_coordination = 6) const;
+
+  /// Advances one step. Returns false (and sets health()) on NaN or runaway motion.
+  bool step();
+  /// Advances up to n steps; stops early when unhealthy.
+  bool run(std::uint64_t n);
+
+  [[nodiscard]] const Health& health() const { return health_; }
+  [[nodiscard]] Energies energies() const;
+  /// Mean |F_unbalanced| / mean |F_contact| over non-kinematic particles (PFC equilibrium ratio).
+  [[nodiscard]] double unbalanced_force_ratio() const;
+  /// Number of pairs in contact (overlap) or bonded, per particle (walls excluded).
+  [[nodiscard]] std::vector<std::uint32_t> coordination() const;
+  [[nodiscard]] std::size_t interaction_count() const { return pair_.size(); }
+  /// Interactions currently carrying force (overlapping or intact bond).
+  [[nodiscard]] std::size_t active_interaction_count() const;
+  /// Forces the broad phase to be redone at the next step (after particles or walls were edited).
+  void invalidate_neighbors() { neighbors_valid_ = false; }
+  /// Total force and torque on each particle from the last step (for tests).
+  [[nodiscard]] const std::vector<Vec3>& last_force() const { return force_; }
+  [[nodiscard]] const std::vector<Vec3>& last_torque() const { return torque_; }
+  /// Threads actually used by the parallel loops.
+  [[nodiscard]] int threads_used() const;
+
+ private:
+  void rebuild_neighbors();
+  void compute_interactions();
+  void compute_walls();
+  bool integrate();
+
+  // Interaction list (pairs within the skin plus every intact bond), sorted by (i, j).
+  std::vector<Pair> pair_;
+  std::vector<Vec3> shear_force_;   // linear-contact shear history, force on i
+  std::vector<std::int32_t> bond_of_;  // bond index or -1
+  std::vector<Vec3> out_force_, out_torque_i_, out_torque_j_;
+  std::vector<std::uint32_t> csr_offset_, csr_entry_;  // per particle: interaction*2 + side
+  std::vector<std::vector<std::uint32_t>> wall_candidates_;
+  std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per candidate slot (index by particle)
+  std::vector<Vec3> force_, torque_, wall_force_, wall_torque_;
+  std::vector<Vec3> position_at_rebuild_;
+  std::vector<Vec3> wall_point_at_rebuild_;
+  std::vector<double> wall_radius_at_rebuild_;
+  double max_disp2_since_rebuild_ = 0.0;
+  bool neighbors_valid_ = false;
+  double min_radius_ = 0.0;
+  Health health_;
+};
+
+}  // namespace dem

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Rigid walls: infinite planes (normal pointing into the specimen) and the inside of a vertical
+/// cylinder. A wall is velocity-controlled, or servo-controlled to a target normal stress.
+#include <cstdint>
+#include <vector>
+
+#include "dem/vec3.hpp"
+
+namespace dem {
+
+enum class WallShape : std::uint8_t { Plane, CylinderInside };
+enum class WallControl : std::uint8_t { Velocity, Servo };
+
+struct Wall {
+  WallShape shape = WallShape::Plane;
+  Vec3 point_m;            ///< plane: a point on it; cylinder: a point on the axis
+  Vec3 normal;             ///< plane: unit normal into the specimen; cylinder: unit axis
+  double radius_m = 0.0;   ///< cylinder radius
+  Vec3 velocity_mps;       ///< plane translation velocity
+  double radial_velocity_mps = 0.0;  ///< cylinder radius rate
+  WallControl control = WallControl::Velocity;
+  double servo_target_stress_pa = 0.0;  ///< compressive positive
+  double servo_gain_m_per_pa_s = 0.0;   ///< velocity = gain * (measured - target), outward;
+                                        ///< 0 = automatic: closes 10 % of the stress gap per step
+  double servo_max_speed_mps = 0.0;
+  double loaded_area_m2 = 0.0;          ///< area the servo divides the normal force by
+  // Per-step outputs.
+  Vec3 force_n;               ///< total force exerted by the particles on the wall
+  double normal_force_n = 0;  ///< compressive force along the wall normal (outward push), >= 0 usually
+  std::uint32_t contacts = 0;
+  double contact_stiffness_n_per_m = 0.0;  ///< sum of kn of the wall's contacts
+};
+
+/// Signed distance from the wall surface to a point, positive on the specimen side, and the unit
+/// normal at the closest point pointing into the specimen.
+inline double wall_distance(const Wall& w, const Vec3& x, Vec3& n_into) {
+  if (w.shape == WallShape::Plane) {
+    n_into = w.normal;
+    return dot(x - w.point_m, w.normal);
+  }
+  const Vec3 rel = x - w.point_m;
+  const Vec3 radial = rel - w.normal * dot(rel, w.normal);
+  const double r = norm(radial);
+  n_into = r > 0.0 ? radial * (-1.0 / r) : Vec3{1, 0, 0};
+  return w.radius_m - r;
+}
+
+}  // namespace dem

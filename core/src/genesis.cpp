@@ -1,0 +1,336 @@
+// SPDX-License-Identifier: MIT
+#include "dem/genesis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+
+#include "dem/error.hpp"
+#include "dem/grading.hpp"
+#include "dem/neighbor_list.hpp"
+#include "dem/random.hpp"
+#include "dem/system.hpp"
+#include "dem/units.hpp"
+
+namespace dem {
+namespace {
+
+constexpr double kGenesisDensity = 2650.0;  // kg/m3; the packing geometry does not depend on it
+constexpr int kGrowSteps = 4000;            // radius expansion (Potyondy & Cundall 2004, step 1)
+constexpr std::uint64_t kMaxRelaxSteps = 60000;
+constexpr std::uint64_t kCheckEvery = 100;
+
+struct Vessel {
+  std::vector<std::size_t> wall_ids;
+};
+
+double volume_of(const System& s, const SpecimenGeometry& g) {
+  if (g.shape == Shape::Cube) {
+    const double wx = s.walls[1].point_m.x - s.walls[0].point_m.x;
+    const double wy = s.walls[3].point_m.y - s.walls[2].point_m.y;
+    const double h = s.walls[5].point_m.z - s.walls[4].point_m.z;
+    return wx * wy * h;
+  }
+  const double h = s.walls[2].point_m.z - s.walls[1].point_m.z;
+  return units::kPi * s.walls[0].radius_m * s.walls[0].radius_m * h;
+}
+
+// Updates the servo areas from the current vessel dimensions.
+void update_areas(System& s, const SpecimenGeometry& g) {
+  if (g.shape == Shape::Cube) {
+    const double wx = s.walls[1].point_m.x - s.walls[0].point_m.x;
+    const double wy = s.walls[3].point_m.y - s.walls[2].point_m.y;
+    const double h = s.walls[5].point_m.z - s.walls[4].point_m.z;
+    s.walls[0].loaded_area_m2 = s.walls[1].loaded_area_m2 = wy * h;
+    s.walls[2].loaded_area_m2 = s.walls[3].loaded_area_m2 = wx * h;
+    s.walls[4].loaded_area_m2 = s.walls[5].loaded_area_m2 = wx * wy;
+  } else {
+    const double r = s.walls[0].radius_m;
+    const double h = s.walls[2].point_m.z - s.walls[1].point_m.z;
+    s.walls[0].loaded_area_m2 = 2.0 * units::kPi * r * h;
+    s.walls[1].loaded_area_m2 = s.walls[2].loaded_area_m2 = units::kPi * r * r;
+  }
+}
+
+void add_vessel(System& s, const SpecimenGeometry& g) {
+  const double w = g.width_m, h = g.height_m;
+  auto plane = [&](Vec3 p, Vec3 n) {
+    Wall wall;
+    wall.point_m = p;
+    wall.normal = n;
+    s.walls.push_back(wall);
+  };
+  if (g.shape == Shape::Cube) {
+    plane({0, 0, 0}, {1, 0, 0});
+    plane({w, 0, 0}, {-1, 0, 0});
+    plane({0, 0, 0}, {0, 1, 0});
+    plane({0, w, 0}, {0, -1, 0});
+    plane({0, 0, 0}, {0, 0, 1});
+    plane({0, 0, h}, {0, 0, -1});
+  } else {
+    Wall c;
+    c.shape = WallShape::CylinderInside;
+    c.point_m = {0.5 * w, 0.5 * w, 0};
+    c.normal = {0, 0, 1};
+    c.radius_m = 0.5 * w;
+    s.walls.push_back(c);
+    plane({0, 0, 0}, {0, 0, 1});
+    plane({0, 0, h}, {0, 0, -1});
+  }
+}
+
+double mean_wall_stress(const System& s) {
+  double sum = 0.0;
+  for (const Wall& w : s.walls) sum += w.normal_force_n / w.loaded_area_m2;
+  return sum / static_cast<double>(s.walls.size());
+}
+
+bool stresses_within(const System& s, double target, double tol) {
+  for (const Wall& w : s.walls)
+    if (std::fabs(w.normal_force_n / w.loaded_area_m2 - target) > tol * target) return false;
+  return true;
+}
+
+void check_health(const System& s, const char* stage) {
+  if (!s.health().ok) throw RunError(std::string("genesis (") + stage + "): " + s.health().message);
+}
+
+// Morton-like spatial order (cells of about two mean diameters) so that neighbours sit close in memory.
+std::vector<std::size_t> spatial_order(const std::vector<Vec3>& x, double cell) {
+  std::vector<std::uint64_t> key(x.size());
+  auto spread = [](std::uint64_t v) {
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const auto cx = static_cast<std::uint64_t>(std::max(0.0, x[i].x / cell));
+    const auto cy = static_cast<std::uint64_t>(std::max(0.0, x[i].y / cell));
+    const auto cz = static_cast<std::uint64_t>(std::max(0.0, x[i].z / cell));
+    key[i] = spread(cx) | spread(cy) << 1 | spread(cz) << 2;
+  }
+  std::vector<std::size_t> order(x.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  return order;
+}
+
+}  // namespace
+
+std::optional<Resolution> parse_resolution(std::string_view s) {
+  if (s == "coarse") return Resolution::Coarse;
+  if (s == "normal") return Resolution::Normal;
+  if (s == "fine") return Resolution::Fine;
+  return std::nullopt;
+}
+
+std::string_view to_string(Resolution r) {
+  switch (r) {
+    case Resolution::Coarse: return "coarse";
+    case Resolution::Normal: return "normal";
+    case Resolution::Fine: return "fine";
+  }
+  return "?";
+}
+
+std::string_view to_string(Shape s) { return s == Shape::Cube ? "cube" : "cylinder"; }
+
+double target_particles_150mm_cube(Resolution r) {
+  switch (r) {
+    case Resolution::Coarse: return 2000.0;
+    case Resolution::Normal: return 20000.0;
+    case Resolution::Fine: return 100000.0;
+  }
+  return 2000.0;
+}
+
+double SpecimenGeometry::volume_m3() const { return cross_section_m2() * height_m; }
+
+double SpecimenGeometry::cross_section_m2() const {
+  return shape == Shape::Cube ? width_m * width_m : 0.25 * units::kPi * width_m * width_m;
+}
+
+std::string packing_key(const std::vector<SieveFraction>& fractions, const GenesisOptions& o) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "v1|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
+    << to_string(o.resolution) << '|' << o.target_particles.value_or(-1.0) << '|' << o.cutoff_m.value_or(-1.0) << '|'
+    << o.max_size_ratio << '|' << o.target_porosity << '|' << o.isotropic_stress_pa << '|' << o.isotropic_tolerance
+    << '|' << o.equilibrium_ratio << '|' << o.min_coordination << '|' << o.bond_gap_ratio << '|'
+    << o.contact.effective_modulus_pa << '|' << o.contact.stiffness_ratio << '|' << o.seed;
+  for (const auto& f : fractions) s << '|' << f.lower_m << ',' << f.upper_m << ',' << f.mass_percent;
+  const std::string text = s.str();
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(stream_id(text)));
+  return buf;
+}
+
+double particle_density_for(const Packing& p, double bulk_density_kg_m3) {
+  return bulk_density_kg_m3 * p.vessel_volume_m3 / p.solid_volume_m3;
+}
+
+Packing generate_packing(const std::vector<SieveFraction>& fractions, const GenesisOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SpecimenGeometry& g = opt.geometry;
+  if (!(g.width_m > 0.0) || !(g.height_m > 0.0)) throw InputError("genesis: specimen size must be > 0");
+  if (!(opt.target_porosity > 0.2 && opt.target_porosity < 0.7))
+    throw InputError("genesis: target porosity " + std::to_string(opt.target_porosity) + " outside (0.2, 0.7)");
+  if (!(opt.isotropic_stress_pa > 0.0)) throw InputError("genesis: isotropic stress must be > 0");
+  if (auto e = opt.contact.validate(); !e.empty()) throw InputError("genesis: " + e.front());
+  auto report = [&](const char* stage, double f) {
+    if (opt.progress) opt.progress(stage, f);
+  };
+
+  const double volume = g.volume_m3();
+  const double cube150 = 0.150 * 0.150 * 0.150;
+  const double target = opt.target_particles.value_or(target_particles_150mm_cube(opt.resolution) * volume / cube150);
+  if (!(target >= 2.0)) throw InputError("genesis: target particle count must be >= 2");
+  const double solid = (1.0 - opt.target_porosity) * volume;
+  const double cutoff = opt.cutoff_m.value_or(cutoff_for_count(fractions, solid, target, opt.max_size_ratio));
+  const SizeDistribution dist = size_distribution(fractions, cutoff);
+
+  // Sizes: exactly `target` particles, scaled together so they fill the solid volume.
+  Rng rng(opt.seed, "genesis");
+  const auto count = static_cast<std::size_t>(std::llround(target));
+  std::vector<double> radius(count);
+  double vsum = 0.0;
+  for (auto& r : radius) {
+    r = 0.5 * dist.sample_diameter(rng);
+    vsum += 4.0 / 3.0 * units::kPi * r * r * r;
+  }
+  const double scale = std::cbrt(solid / vsum);
+  for (auto& r : radius) r *= scale;
+  const double rmax = *std::max_element(radius.begin(), radius.end());
+  if (2.0 * rmax > 0.5 * std::min(g.width_m, g.height_m))
+    throw InputError("genesis: the largest particle (" + std::to_string(2e3 * rmax) +
+                     " mm) is too big for the specimen; use a finer resolution");
+
+  System s;
+  s.threads = opt.threads;
+  s.material.contact = opt.contact;
+  s.material.contact.friction = 0.0;  // frictionless packing (Potyondy & Cundall 2004)
+  s.material.wall.modulus_pa = opt.contact.effective_modulus_pa;
+  s.material.wall.friction = 0.0;
+  s.material.local_damping = 0.7;
+  add_vessel(s, g);
+  update_areas(s, g);
+  s.particles.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double r = radius[i];
+    Vec3 x;
+    if (g.shape == Shape::Cube) {
+      x = {rng.uniform(r, g.width_m - r), rng.uniform(r, g.width_m - r), rng.uniform(r, g.height_m - r)};
+    } else {
+      const double R = 0.5 * g.width_m - r;
+      double px, py;
+      do {
+        px = rng.uniform(-R, R);
+        py = rng.uniform(-R, R);
+      } while (px * px + py * py > R * R);
+      x = {0.5 * g.width_m + px, 0.5 * g.width_m + py, rng.uniform(r, g.height_m - r)};
+    }
+    s.particles.add(x, r, kGenesisDensity);
+  }
+  s.dt_s = s.critical_time_step(0.5, 10);
+  double rmin = *std::min_element(radius.begin(), radius.end());
+  s.skin_m = 0.3 * rmin;
+
+  // 1. Radius expansion from half size (masses are those of the final size throughout).
+  for (int k = 0; k < kGrowSteps; ++k) {
+    const double f = 0.5 + 0.5 * static_cast<double>(k + 1) / kGrowSteps;
+    for (std::size_t i = 0; i < count; ++i) s.particles.radius_m[i] = radius[i] * f;
+    if (k % 10 == 0) s.invalidate_neighbors();
+    s.step();
+    check_health(s, "radius expansion");
+    if (k % 200 == 0) report("radius expansion", static_cast<double>(k) / kGrowSteps);
+  }
+  s.invalidate_neighbors();
+
+  // 2. Frictionless relaxation, 3. servo-controlled walls to the isotropic stress.
+  for (Wall& w : s.walls) {
+    w.control = WallControl::Servo;
+    w.servo_target_stress_pa = opt.isotropic_stress_pa;
+    w.servo_max_speed_mps = 0.002 * rmin / s.dt_s;
+  }
+  std::uint64_t relax = 0;
+  bool converged = false;
+  while (relax < kMaxRelaxSteps) {
+    update_areas(s, g);
+    s.step();
+    check_health(s, "isotropic stress");
+    ++relax;
+    if (relax % kCheckEvery == 0) {
+      report("isotropic stress", static_cast<double>(relax) / kMaxRelaxSteps);
+      if (stresses_within(s, opt.isotropic_stress_pa, opt.isotropic_tolerance) &&
+          s.unbalanced_force_ratio() < opt.equilibrium_ratio) {
+        converged = true;
+        break;
+      }
+    }
+  }
+  if (!converged)
+    throw RunError("genesis: no equilibrium at the isotropic stress after " + std::to_string(kMaxRelaxSteps) +
+                   " steps (mean wall stress " + std::to_string(mean_wall_stress(s) / units::kMPa) +
+                   " MPa, unbalanced-force ratio " + std::to_string(s.unbalanced_force_ratio()) +
+                   "); likely cause: target porosity far from what the grading packs to");
+
+  // 4. Floaters: particles with fewer than min_coordination neighbours within the bond gap.
+  const double gap_tol = opt.bond_gap_ratio * 2.0 * rmin;
+  std::vector<std::uint32_t> near(count, 0);
+  for (const Pair& pr : find_pairs(s.particles.position_m, s.particles.radius_m, gap_tol)) {
+    const double d = norm(s.particles.position_m[pr[1]] - s.particles.position_m[pr[0]]);
+    if (d - s.particles.radius_m[pr[0]] - s.particles.radius_m[pr[1]] <= gap_tol) {
+      ++near[pr[0]];
+      ++near[pr[1]];
+    }
+  }
+  std::vector<std::uint8_t> keep(count, 1);
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    if (static_cast<int>(near[i]) < opt.min_coordination) {
+      keep[i] = 0;
+      ++removed;
+    }
+  s.particles.compact(keep);
+
+  Packing p;
+  p.geometry = g;
+  p.seed = opt.seed;
+  p.cutoff_m = cutoff;
+  p.size_scale = scale;
+  p.lumped_mass_percent = dist.lumped_mass_percent;
+  p.bond_gap_m = gap_tol;
+  p.floaters_removed = removed;
+  p.steps = s.steps;
+  p.isotropic_stress_pa = mean_wall_stress(s);
+  if (g.shape == Shape::Cube) {
+    p.box_min_m = {s.walls[0].point_m.x, s.walls[2].point_m.y, s.walls[4].point_m.z};
+    p.box_max_m = {s.walls[1].point_m.x, s.walls[3].point_m.y, s.walls[5].point_m.z};
+  } else {
+    p.box_min_m = {s.walls[0].point_m.x, s.walls[0].point_m.y, s.walls[1].point_m.z};
+    p.box_max_m = {s.walls[0].radius_m, 0.0, s.walls[2].point_m.z};
+  }
+  p.vessel_volume_m3 = volume_of(s, g);
+  const auto order = spatial_order(s.particles.position_m, 2.0 * (rmin + rmax));
+  p.position_m.reserve(order.size());
+  p.radius_m.reserve(order.size());
+  for (std::size_t i : order) {
+    p.position_m.push_back(s.particles.position_m[i]);
+    p.radius_m.push_back(s.particles.radius_m[i]);
+    p.solid_volume_m3 += 4.0 / 3.0 * units::kPi * std::pow(s.particles.radius_m[i], 3);
+  }
+  p.porosity = 1.0 - p.solid_volume_m3 / p.vessel_volume_m3;
+  p.key = packing_key(fractions, opt);
+  p.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report("done", 1.0);
+  return p;
+}
+
+}  // namespace dem

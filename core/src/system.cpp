@@ -1,0 +1,503 @@
+// SPDX-License-Identifier: MIT
+#include "dem/system.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "dem/bond/parallel_bond.hpp"
+#include "dem/contact/linear_contact.hpp"
+#include "dem/random.hpp"
+#include "dem/units.hpp"
+
+namespace dem {
+namespace {
+
+double truncated_normal(Rng& rng, double mean, double sdev_fraction) {
+  if (sdev_fraction <= 0.0) return mean;
+  for (int k = 0; k < 1000; ++k) {
+    const double v = mean * (1.0 + sdev_fraction * rng.normal());
+    if (v > 0.0) return v;
+  }
+  return mean * 1e-3;
+}
+
+double sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+
+// Local non-viscous damping, F_d = -alpha |F| sign(v) per component (Cundall 1987; PFC).
+Vec3 damped(const Vec3& f, const Vec3& v, double alpha) {
+  return {f.x - alpha * std::fabs(f.x) * sign(v.x), f.y - alpha * std::fabs(f.y) * sign(v.y),
+          f.z - alpha * std::fabs(f.z) * sign(v.z)};
+}
+
+}  // namespace
+
+int System::threads_used() const { return threads > 0 ? threads : omp_get_max_threads(); }
+
+std::size_t System::install_bonds(double gap_tolerance_m, std::uint64_t seed) {
+  bonds.clear();
+  const auto& p = particles;
+  const auto candidates = find_pairs(p.position_m, p.radius_m, gap_tolerance_m);
+  Rng rng(seed, "bond-strengths");
+  for (const Pair& pr : candidates) {
+    const double d = norm(p.position_m[pr[1]] - p.position_m[pr[0]]);
+    if (d - p.radius_m[pr[0]] - p.radius_m[pr[1]] > gap_tolerance_m) continue;
+    bonds.ends.push_back(pr);
+    bonds.rest_distance_m.push_back(d);
+    const double sc = truncated_normal(rng, material.bond.tensile_strength_pa, material.bond.tensile_sdev_fraction);
+    const double c = truncated_normal(rng, material.bond.cohesion_pa, material.bond.cohesion_sdev_fraction);
+    bonds.strength.push_back({sc, c});
+    bonds.state.emplace_back();
+    bonds.status.push_back(BondStatus::Intact);
+  }
+  neighbors_valid_ = false;
+  return bonds.size();
+}
+
+double System::critical_time_step(double safety, int assumed_coordination) const {
+  const std::size_t n = particles.size();
+  if (n == 0) return 0.0;
+  const auto& p = particles;
+  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+  std::vector<int> links(n, 0);
+  const double ratio_c = material.contact.stiffness_ratio;
+  auto add_contact = [&](std::uint32_t i, std::uint32_t j) {
+    const double kn = contact::linear_normal_stiffness(material.contact, p.radius_m[i], p.radius_m[j]);
+    const double ks = kn / ratio_c;
+    for (std::uint32_t a : {i, j}) {
+      kt[a] += kn + ks;
+      kr[a] += ks * p.radius_m[a] * p.radius_m[a];
+      ++links[a];
+    }
+  };
+  const auto pairs = find_pairs(p.position_m, p.radius_m, 0.0);
+  for (const Pair& pr : pairs) add_contact(pr[0], pr[1]);
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (bonds.status[b] != BondStatus::Intact) continue;
+    const auto [i, j] = bonds.ends[b];
+    const auto s = bond::bond_section(material.bond, p.radius_m[i], p.radius_m[j]);
+    const double knb = bond::bond_normal_stiffness_per_area(material.bond, p.radius_m[i], p.radius_m[j]);
+    const double ksb = knb / material.bond.stiffness_ratio;
+    for (std::uint32_t a : {i, j}) {
+      kt[a] += (knb + ksb) * s.area_m2;
+      kr[a] += knb * s.inertia_m4 + ksb * s.polar_m4 + ksb * s.area_m2 * p.radius_m[a] * p.radius_m[a];
+      ++links[a];
+    }
+  }
+  double dt = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = p.radius_m[i];
+    const double kn_self = contact::linear_normal_stiffness(material.contact, r, r);
+    const double missing = std::max(0, assumed_coordination - links[i]);
+    double ktot = kt[i] + missing * kn_self * (1.0 + 1.0 / ratio_c);
+    double krot = kr[i] + missing * kn_self / ratio_c * r * r;
+    const double kw = material.wall.modulus_pa * units::kPi * r;  // one wall contact
+    ktot += kw;
+    krot += material.wall.friction > 0.0 ? kw / ratio_c * r * r : 0.0;
+    const double m = p.mass_kg[i];
+    const double inertia = 0.4 * m * r * r;
+    dt = std::min(dt, std::sqrt(m / ktot));
+    if (krot > 0.0) dt = std::min(dt, std::sqrt(inertia / krot));
+  }
+  return safety * dt;
+}
+
+void System::rebuild_neighbors() {
+  const auto& p = particles;
+  const std::size_t n = p.size();
+  if (skin_m <= 0.0) {
+    double rmin = std::numeric_limits<double>::max();
+    for (double r : p.radius_m) rmin = std::min(rmin, r);
+    skin_m = 0.2 * rmin;
+  }
+  min_radius_ = std::numeric_limits<double>::max();
+  for (double r : p.radius_m) min_radius_ = std::min(min_radius_, r);
+
+  std::vector<Pair> intact;
+  for (std::size_t b = 0; b < bonds.size(); ++b)
+    if (bonds.status[b] == BondStatus::Intact) intact.push_back(bonds.ends[b]);
+  std::sort(intact.begin(), intact.end());
+  std::vector<Pair> fresh = merge_pairs(find_pairs(p.position_m, p.radius_m, skin_m), intact);
+
+  // Carry the shear history of pairs that stay in the list (both lists are sorted).
+  std::vector<Vec3> shear(fresh.size());
+  for (std::size_t a = 0, b = 0; a < fresh.size() && b < pair_.size();) {
+    if (pair_[b] < fresh[a]) {
+      ++b;
+    } else if (fresh[a] < pair_[b]) {
+      ++a;
+    } else {
+      shear[a] = shear_force_[b];
+      ++a;
+      ++b;
+    }
+  }
+  // Bond index of each pair.
+  std::vector<std::int32_t> bond_of(fresh.size(), -1);
+  {
+    std::vector<std::pair<Pair, std::int32_t>> by_pair;
+    by_pair.reserve(bonds.size());
+    for (std::size_t b = 0; b < bonds.size(); ++b)
+      if (bonds.status[b] == BondStatus::Intact) by_pair.push_back({bonds.ends[b], static_cast<std::int32_t>(b)});
+    std::sort(by_pair.begin(), by_pair.end());
+    for (std::size_t a = 0, b = 0; a < fresh.size() && b < by_pair.size();) {
+      if (by_pair[b].first < fresh[a]) {
+        ++b;
+      } else if (fresh[a] < by_pair[b].first) {
+        ++a;
+      } else {
+        bond_of[a] = by_pair[b].second;
+        ++a;
+        ++b;
+      }
+    }
+  }
+  pair_ = std::move(fresh);
+  shear_force_ = std::move(shear);
+  bond_of_ = std::move(bond_of);
+  const std::size_t m = pair_.size();
+  out_force_.assign(m, {});
+  out_torque_i_.assign(m, {});
+  out_torque_j_.assign(m, {});
+
+  // CSR adjacency: for each particle, its interactions in increasing order (fixed gather order).
+  csr_offset_.assign(n + 1, 0);
+  for (const Pair& pr : pair_) {
+    ++csr_offset_[pr[0] + 1];
+    ++csr_offset_[pr[1] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) csr_offset_[i + 1] += csr_offset_[i];
+  csr_entry_.assign(2 * m, 0);
+  {
+    std::vector<std::uint32_t> fill(csr_offset_.begin(), csr_offset_.end() - 1);
+    for (std::size_t k = 0; k < m; ++k) {
+      csr_entry_[fill[pair_[k][0]]++] = static_cast<std::uint32_t>(2 * k);
+      csr_entry_[fill[pair_[k][1]]++] = static_cast<std::uint32_t>(2 * k + 1);
+    }
+  }
+
+  // Wall candidates: particles within the skin of each wall.
+  wall_candidates_.assign(walls.size(), {});
+  if (wall_shear_.size() != walls.size()) wall_shear_.assign(walls.size(), {});
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (wall_shear_[w].size() != n) wall_shear_[w].assign(n, {});
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 nrm;
+      const double d = wall_distance(walls[w], p.position_m[i], nrm);
+      if (d < p.radius_m[i] + skin_m) {
+        wall_candidates_[w].push_back(static_cast<std::uint32_t>(i));
+      } else {
+        wall_shear_[w][i] = {};
+      }
+    }
+  }
+  force_.assign(n, {});
+  torque_.assign(n, {});
+  wall_force_.assign(n, {});
+  wall_torque_.assign(n, {});
+  position_at_rebuild_ = p.position_m;
+  wall_point_at_rebuild_.resize(walls.size());
+  wall_radius_at_rebuild_.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    wall_point_at_rebuild_[w] = walls[w].point_m;
+    wall_radius_at_rebuild_[w] = walls[w].radius_m;
+  }
+  max_disp2_since_rebuild_ = 0.0;
+  neighbors_valid_ = true;
+}
+
+void System::compute_interactions() {
+  const auto& p = particles;
+  const std::size_t m = pair_.size();
+  const double dt = dt_s;
+  const ContactParams& cp = material.contact;
+  const ParallelBondParams& bp = material.bond;
+  const int nthreads = threads_used();
+  std::vector<std::vector<BreakEvent>> broken(static_cast<std::size_t>(nthreads));
+#pragma omp parallel for schedule(static) num_threads(nthreads)
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::uint32_t i = pair_[k][0], j = pair_[k][1];
+    const double ri = p.radius_m[i], rj = p.radius_m[j];
+    const std::int32_t b = bond_of_[k];
+    const bool bonded = b >= 0 && bonds.status[static_cast<std::size_t>(b)] == BondStatus::Intact;
+    const Vec3 d = p.position_m[j] - p.position_m[i];
+    if (!bonded && norm2(d) >= (ri + rj) * (ri + rj)) {
+      shear_force_[k] = {};
+      out_force_[k] = {};
+      out_torque_i_[k] = {};
+      out_torque_j_[k] = {};
+      continue;
+    }
+    const contact::PairGeometry g =
+        contact::pair_geometry(p.position_m[i], p.position_m[j], p.velocity_mps[i], p.velocity_mps[j],
+                               p.angular_velocity_radps[i], p.angular_velocity_radps[j], ri, rj, dt);
+    Vec3 f{}, mom{};
+    if (g.gap_m < 0.0) {
+      const double kn = contact::linear_normal_stiffness(cp, ri, rj);
+      f += contact::linear_contact_force(cp, kn, g, shear_force_[k], dt);
+    } else {
+      shear_force_[k] = {};
+    }
+    if (bonded) {
+      const auto bi = static_cast<std::size_t>(b);
+      const bond::BondSection s = bond::bond_section(bp, ri, rj);
+      const double knb = bond::bond_normal_stiffness_per_area(bp, ri, rj);
+      bond::BondState& st = bonds.state[bi];
+      const BondStatus status = bond::update_bond(bp, s, knb, bonds.rest_distance_m[bi], bonds.strength[bi], g, st);
+      if (status != BondStatus::Intact) {
+        bonds.status[bi] = status;
+        const Vec3 where = p.position_m[i] + g.normal * g.lever_i_m;
+        broken[static_cast<std::size_t>(omp_get_thread_num())].push_back(
+            {time_s, where, static_cast<std::uint32_t>(bi), status});
+      } else {
+        f += bond::bond_force_on_i(st, g);
+        mom += bond::bond_moment_on_i(st, g);
+      }
+    }
+    out_force_[k] = f;
+    out_torque_i_[k] = cross(g.normal * g.lever_i_m, f) + mom;
+    out_torque_j_[k] = cross(g.normal * g.lever_j_m, f) - mom;
+  }
+  std::size_t nb = 0;
+  for (const auto& v : broken) nb += v.size();
+  if (nb > 0) {
+    std::vector<BreakEvent> all;
+    for (auto& v : broken) all.insert(all.end(), v.begin(), v.end());
+    std::sort(all.begin(), all.end(), [](const BreakEvent& a, const BreakEvent& c) { return a.bond < c.bond; });
+    bonds.events.insert(bonds.events.end(), all.begin(), all.end());
+  }
+}
+
+void System::compute_walls() {
+  const auto& p = particles;
+  const double dt = dt_s;
+  const double mu = material.wall.friction;
+  const double ratio = material.contact.stiffness_ratio;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    Wall& wall = walls[w];
+    wall.force_n = {};
+    wall.normal_force_n = 0.0;
+    wall.contacts = 0;
+    wall.contact_stiffness_n_per_m = 0.0;
+    for (std::uint32_t i : wall_candidates_[w]) {
+      Vec3 n;
+      const double dist = wall_distance(wall, p.position_m[i], n);
+      const double r = p.radius_m[i];
+      const double overlap = r - dist;
+      if (overlap <= 0.0) {
+        wall_shear_[w][i] = {};
+        continue;
+      }
+      const double kn = material.wall.modulus_pa * units::kPi * r;  // PFC wall contact, L = R
+      const double fn = kn * overlap;
+      Vec3 f = n * fn;
+      Vec3 torque{};
+      if (mu > 0.0) {
+        // Velocity of the particle's contact point relative to the wall, in the contact plane.
+        Vec3 vw = wall.shape == WallShape::Plane ? wall.velocity_mps : n * (-wall.radial_velocity_mps);
+        const Vec3 lever = n * (-(r - 0.5 * overlap));
+        const Vec3 vc = p.velocity_mps[i] + cross(p.angular_velocity_radps[i], lever) - vw;
+        const Vec3 vt = vc - n * dot(vc, n);
+        Vec3& fs = wall_shear_[w][i];
+        fs -= n * dot(fs, n);
+        fs -= vt * (kn / ratio * dt);
+        const double lim = mu * fn;
+        if (norm2(fs) > lim * lim) fs *= lim / norm(fs);
+        f += fs;
+        torque = cross(lever, fs);
+      }
+      wall_force_[i] += f;
+      wall_torque_[i] += torque;
+      wall.force_n -= f;
+      wall.normal_force_n += fn;
+      wall.contact_stiffness_n_per_m += kn;
+      ++wall.contacts;
+    }
+  }
+}
+
+bool System::integrate() {
+  auto& p = particles;
+  const std::size_t n = p.size();
+  const double dt = dt_s, alpha = material.local_damping;
+  double vmax2 = 0.0, disp2 = 0.0;
+  const int nthreads = threads_used();
+#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2, disp2)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f = wall_force_[i] + gravity_mps2 * p.mass_kg[i];
+    Vec3 t = wall_torque_[i];
+    wall_force_[i] = {};
+    wall_torque_[i] = {};
+    for (std::uint32_t e = csr_offset_[i]; e < csr_offset_[i + 1]; ++e) {
+      const std::uint32_t code = csr_entry_[e];
+      const std::uint32_t k = code >> 1;
+      if (code & 1u) {
+        f -= out_force_[k];
+        t += out_torque_j_[k];
+      } else {
+        f += out_force_[k];
+        t += out_torque_i_[k];
+      }
+    }
+    force_[i] = f;
+    torque_[i] = t;
+    if (!p.kinematic[i]) {
+      p.velocity_mps[i] += damped(f, p.velocity_mps[i], alpha) * (p.inv_mass_per_kg[i] * dt);
+      p.angular_velocity_radps[i] += damped(t, p.angular_velocity_radps[i], alpha) * (p.inv_inertia_per_kgm2[i] * dt);
+    }
+    p.position_m[i] += p.velocity_mps[i] * dt;
+    const double v2 = norm2(p.velocity_mps[i]);
+    // NaN propagates as "not <": treat it as infinite.
+    vmax2 = std::max(vmax2, v2 < std::numeric_limits<double>::infinity() ? v2 : std::numeric_limits<double>::infinity());
+    disp2 = std::max(disp2, norm2(p.position_m[i] - position_at_rebuild_[i]));
+  }
+  max_disp2_since_rebuild_ = disp2;
+  if (!(vmax2 < std::numeric_limits<double>::infinity()) || std::isnan(vmax2)) {
+    health_ = {false, "non-finite particle velocity (NaN/inf) at step " + std::to_string(steps) +
+                          ": the time step is too large for the stiffness or particles overlap too much; "
+                          "reduce the time-step safety factor or check the micro-parameters"};
+    return false;
+  }
+  const double step_disp = std::sqrt(vmax2) * dt;
+  if (step_disp > 0.1 * min_radius_) {
+    std::ostringstream s;
+    s << "runaway kinetic energy at step " << steps << ": a particle moved " << step_disp
+      << " m in one step (> 10 % of the smallest radius " << min_radius_
+      << " m); likely cause: time step above the critical one (dt = " << dt
+      << " s), a far too fast platen, or an unstable stiffness combination";
+    health_ = {false, s.str()};
+    return false;
+  }
+  return true;
+}
+
+bool System::step() {
+  if (!health_.ok) return false;
+  if (dt_s <= 0.0) dt_s = critical_time_step();
+  if (!neighbors_valid_ || pair_.size() != bond_of_.size() || csr_offset_.size() != particles.size() + 1) {
+    rebuild_neighbors();
+  } else {
+    double wall_disp = 0.0;
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      wall_disp = std::max(wall_disp, norm(walls[w].point_m - wall_point_at_rebuild_[w]) +
+                                          std::fabs(walls[w].radius_m - wall_radius_at_rebuild_[w]));
+    const double pd = std::sqrt(max_disp2_since_rebuild_);
+    if (2.0 * pd > skin_m || pd + wall_disp > skin_m) rebuild_neighbors();
+  }
+  compute_interactions();
+  compute_walls();
+  if (!integrate()) return false;
+  for (Wall& w : walls) {
+    if (w.control == WallControl::Servo && w.loaded_area_m2 > 0.0) {
+      const double stress = w.normal_force_n / w.loaded_area_m2;
+      double gain = w.servo_gain_m_per_pa_s;
+      if (gain <= 0.0)  // PFC-style servo: the wall closes a fraction of the stress gap per step
+        gain = w.contact_stiffness_n_per_m > 0.0 ? 0.1 * w.loaded_area_m2 / (w.contact_stiffness_n_per_m * dt_s) : 0.0;
+      double speed = gain * (stress - w.servo_target_stress_pa);  // outward
+      if (w.contacts == 0) speed = -w.servo_max_speed_mps;      // no contact: move in
+      speed = std::clamp(speed, -w.servo_max_speed_mps, w.servo_max_speed_mps);
+      if (w.shape == WallShape::Plane) {
+        w.velocity_mps = w.normal * (-speed);
+      } else {
+        w.radial_velocity_mps = speed;
+      }
+    }
+    w.point_m += w.velocity_mps * dt_s;
+    w.radius_m += w.radial_velocity_mps * dt_s;
+  }
+  time_s += dt_s;
+  ++steps;
+  return true;
+}
+
+bool System::run(std::uint64_t n) {
+  for (std::uint64_t s = 0; s < n; ++s)
+    if (!step()) return false;
+  return true;
+}
+
+Energies System::energies() const {
+  Energies e;
+  const auto& p = particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    e.kinetic_j += 0.5 * p.mass_kg[i] * norm2(p.velocity_mps[i]) +
+                   0.5 / p.inv_inertia_per_kgm2[i] * norm2(p.angular_velocity_radps[i]);
+  }
+  for (std::size_t k = 0; k < pair_.size(); ++k) {
+    const auto [i, j] = pair_[k];
+    const double ri = p.radius_m[i], rj = p.radius_m[j];
+    const double gap = norm(p.position_m[j] - p.position_m[i]) - ri - rj;
+    if (gap < 0.0) {
+      const double kn = contact::linear_normal_stiffness(material.contact, ri, rj);
+      const double ks = kn / material.contact.stiffness_ratio;
+      e.contact_strain_j += 0.5 * kn * gap * gap + 0.5 * norm2(shear_force_[k]) / ks;
+    }
+  }
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (bonds.status[b] != BondStatus::Intact) continue;
+    const auto [i, j] = bonds.ends[b];
+    const double ri = p.radius_m[i], rj = p.radius_m[j];
+    const auto s = bond::bond_section(material.bond, ri, rj);
+    const double kn = bond::bond_normal_stiffness_per_area(material.bond, ri, rj);
+    const double ks = kn / material.bond.stiffness_ratio;
+    const auto& st = bonds.state[b];
+    e.bond_strain_j += 0.5 * st.normal_force_n * st.normal_force_n / (kn * s.area_m2) +
+                       0.5 * norm2(st.shear_force_n) / (ks * s.area_m2) +
+                       0.5 * st.twist_moment_nm * st.twist_moment_nm / (ks * s.polar_m4) +
+                       0.5 * norm2(st.bend_moment_nm) / (kn * s.inertia_m4);
+  }
+  for (const Wall& w : walls) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      Vec3 n;
+      const double ov = p.radius_m[i] - wall_distance(w, p.position_m[i], n);
+      if (ov > 0.0) e.wall_strain_j += 0.5 * material.wall.modulus_pa * units::kPi * p.radius_m[i] * ov * ov;
+    }
+  }
+  return e;
+}
+
+double System::unbalanced_force_ratio() const {
+  double unbalanced = 0.0, contact = 0.0;
+  std::size_t nc = 0, np = 0;
+  for (std::size_t i = 0; i < force_.size(); ++i) {
+    if (particles.kinematic[i]) continue;
+    unbalanced += norm(force_[i]);
+    ++np;
+  }
+  for (std::size_t k = 0; k < out_force_.size(); ++k) {
+    const double f = norm(out_force_[k]);
+    if (f > 0.0) {
+      contact += f;
+      ++nc;
+    }
+  }
+  if (np == 0 || nc == 0 || contact == 0.0) return 0.0;
+  return (unbalanced / static_cast<double>(np)) / (contact / static_cast<double>(nc));
+}
+
+std::vector<std::uint32_t> System::coordination() const {
+  std::vector<std::uint32_t> z(particles.size(), 0);
+  const auto& p = particles;
+  for (std::size_t k = 0; k < pair_.size(); ++k) {
+    const auto [i, j] = pair_[k];
+    const bool bonded = bond_of_[k] >= 0 && bonds.status[static_cast<std::size_t>(bond_of_[k])] == BondStatus::Intact;
+    const double gap = norm(p.position_m[j] - p.position_m[i]) - p.radius_m[i] - p.radius_m[j];
+    if (bonded || gap < 0.0) {
+      ++z[i];
+      ++z[j];
+    }
+  }
+  return z;
+}
+
+std::size_t System::active_interaction_count() const {
+  std::size_t c = 0;
+  for (std::size_t k = 0; k < out_force_.size(); ++k)
+    if (norm2(out_force_[k]) > 0.0 || (bond_of_[k] >= 0 && bonds.status[static_cast<std::size_t>(bond_of_[k])] == BondStatus::Intact)) ++c;
+  return c;
+}
+
+}  // namespace dem
