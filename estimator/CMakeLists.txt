@@ -1,1 +1,15 @@
-# dem::estimator — see issue 3 (filled in by the estimator work)
+# dem::estimator: the seed-000 estimator of the parallel-bond normal strength (issue 3).
+# The only target that links Ceres; Ceres stays out of the public headers (Eigen does not).
+add_library(demcal_estimator
+  src/model.cpp
+  src/dataset.cpp
+  src/fit.cpp
+  src/diagnostics.cpp
+  src/report.cpp
+  src/params_io.cpp
+)
+add_library(dem::estimator ALIAS demcal_estimator)
+target_include_directories(demcal_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(demcal_estimator
+  PUBLIC dem::util Eigen3::Eigen
+  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json demcal_warnings)

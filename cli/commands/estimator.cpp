@@ -1,0 +1,397 @@
+// SPDX-License-Identifier: MIT
+/// `demcal estimator fit` and `demcal estimator predict`: flags in, library call, tables or JSON out.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "../commands.hpp"
+#include "dem/error.hpp"
+#include "dem/units.hpp"
+#include "estimator/dataset.hpp"
+#include "estimator/params_io.hpp"
+#include "estimator/report.hpp"
+#include "../output.hpp"
+
+namespace demcal::cli {
+namespace {
+
+using dem::units::kMPa;
+using nlohmann::json;
+namespace est = estimator;
+
+struct FitArgs {
+  std::string csv;
+  std::string residual = "absolute";
+  bool json = false;
+  std::string save;
+  std::size_t starts = 8;
+};
+
+struct PredictArgs {
+  std::string aggregate, grading, params;
+  double density_kg_m3 = 0.0, fc_mpa = 0.0;
+  bool json = false;
+};
+
+// Percent with `digits` decimals; no "-0.00" for a value that rounds to zero.
+std::string pct(double fraction, int digits = 2) {
+  const double v = 100.0 * fraction;
+  return fixed(std::abs(v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : v, digits);
+}
+
+// A standard error to two significant digits, without an exponent.
+std::string std_err(double v) {
+  if (!std::isfinite(v) || v <= 0.0) return "n/a";
+  const int exponent = static_cast<int>(std::floor(std::log10(v)));
+  const double unit = std::pow(10.0, exponent - 1);
+  return fixed(std::round(v / unit) * unit, std::max(0, 1 - exponent));
+}
+
+// Number with `digits` significant digits, "n/a" for NaN.
+std::string sig(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream os;
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
+json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json params_json(const est::BoundModel& model, const std::vector<double>& p) {
+  json j = json::object();
+  for (std::size_t k = 0; k < model.parameter_count(); ++k) j[model.parameters[k].name] = p[k];
+  return j;
+}
+
+json per_mix_json(const est::Evaluation& e) {
+  json rows = json::array();
+  for (const auto& r : e.rows)
+    rows.push_back({{"name", r.name}, {"measured", r.measured_pa / kMPa}, {"predicted", r.predicted_pa / kMPa},
+                    {"rel_error", r.rel_error}});
+  return rows;
+}
+
+json evaluation_json(const est::BoundModel& model, const std::vector<double>& p, const est::Evaluation& e,
+                     est::ResidualKind kind) {
+  return {{"params", params_json(model, p)},
+          {"sse", e.sse(kind)},
+          {"sse_absolute_mpa2", e.sse_absolute_mpa2},
+          {"mean_abs_rel_error", e.mean_abs_rel_error},
+          {"max_abs_rel_error", e.max_abs_rel_error},
+          {"per_mix", per_mix_json(e)}};
+}
+
+json groups_json(const est::BoundModel& model, const std::vector<std::vector<std::size_t>>& groups) {
+  json g = json::array();
+  for (const auto& group : groups) g.push_back(est::names_of(model, group));
+  return g;
+}
+
+json solver_json(const est::SolverReport& s) {
+  return {{"usable", s.usable}, {"termination", s.termination}, {"iterations", s.iterations},
+          {"initial_sse", s.initial_sse}, {"final_sse", s.final_sse}, {"message", s.message}};
+}
+
+json multi_start_json(const est::BoundModel& model, const est::MultiStartResult& m) {
+  json spread = json::object();
+  for (std::size_t k = 0; k < model.parameter_count(); ++k)
+    spread[model.parameters[k].name] = {jnum(m.min_param[k]), jnum(m.max_param[k])};
+  return {{"starts", m.fits.size()}, {"reached_best", m.reached_best}, {"best_sse", m.best_sse},
+          {"worst_sse", m.worst_sse}, {"param_range_at_best", spread}};
+}
+
+json report_json(const est::EstimatorReport& r) {
+  const auto& m = r.model;
+  const auto paper = r.paper_params.to_array();
+  json j;
+  j["source"] = r.source;
+  j["rows"] = r.rows;
+  j["residual"] = est::to_string(r.residual);
+  j["units"] = {{"measured", "MPa"}, {"predicted", "MPa"}, {"c_lightweight", "kg/m^3"}, {"c_nofines", "kg/m^3"},
+                {"c_density", "kg/m^3"}, {"f_crushed", "-"}, {"f_ratio", "-"},
+                {"sse", r.residual == est::ResidualKind::Absolute ? "MPa^2" : "(ln ratio)^2"}};
+  j["params"] = params_json(m, r.fit.params);
+  j["fixed"] = r.fixed_names;
+  j["sse"] = r.fit.sse;
+  j["sse_absolute_mpa2"] = r.own.sse_absolute_mpa2;
+  j["mean_abs_rel_error"] = r.own.mean_abs_rel_error;
+  j["max_abs_rel_error"] = r.own.max_abs_rel_error;
+  j["jacobian_rank"] = r.at_optimum.rank;
+  j["parameter_count"] = r.at_optimum.parameters;
+  j["singular_values"] = r.at_optimum.singular_values;
+  j["unidentifiable"] = groups_json(m, r.at_optimum.unidentifiable);
+  j["free_jacobian_rank"] = r.free_at_optimum.rank;
+  j["free_condition_number"] = jnum(r.free_at_optimum.condition_number);
+  json ident = json::array();
+  for (const auto& q : r.identifiable)
+    ident.push_back({{"name", q.name}, {"unit", q.unit}, {"value", q.value}, {"std_error", jnum(q.std_error)},
+                     {"rel_std_error", jnum(q.rel_std_error)}});
+  j["identifiable"] = ident;
+  j["uncertainty"] = {{"ok", r.uncertainty.ok}, {"message", r.uncertainty.message}, {"dof", r.uncertainty.dof},
+                      {"residual_variance", r.uncertainty.residual_variance}};
+  j["loo_mean_abs_rel_error"] = r.loo.mean_abs_rel_error ? json(*r.loo.mean_abs_rel_error) : json(nullptr);
+  j["loo_max_abs_rel_error"] = r.loo.max_abs_rel_error ? json(*r.loo.max_abs_rel_error) : json(nullptr);
+  j["loo_undefined"] = r.loo.undefined;
+  json per_mix = json::array();
+  for (std::size_t i = 0; i < r.own.rows.size(); ++i) {
+    const auto& row = r.own.rows[i];
+    const auto& loo = r.loo.rows[i];
+    per_mix.push_back({{"name", row.name},
+                       {"measured", row.measured_pa / kMPa},
+                       {"predicted", row.predicted_pa / kMPa},
+                       {"rel_error", row.rel_error},
+                       {"leverage", r.leverage[i]},
+                       {"loo_predicted", loo.predicted_pa ? json(*loo.predicted_pa / kMPa) : json(nullptr)},
+                       {"loo_rel_error", loo.rel_error ? json(*loo.rel_error) : json(nullptr)},
+                       {"loo_note", loo.note}});
+  }
+  j["per_mix"] = per_mix;
+  j["solver"] = solver_json(r.fit.solver);
+  j["paper"] = evaluation_json(m, {paper.begin(), paper.end()}, r.paper, r.residual);
+  j["paper_style_fit"] = evaluation_json(m, r.paper_style_fit.params, r.paper_style, r.residual);
+  j["paper_style_fit"]["solver"] = solver_json(r.paper_style_fit.solver);
+  j["multi_start"] = {{"free", multi_start_json(m, r.starts_free)},
+                      {"fixed", multi_start_json(m, r.starts_fixed)},
+                      {"free_product_spread", jnum(r.free_product_spread)}};
+  j["elapsed_s"] = r.elapsed_s;
+  return j;
+}
+
+void print_report(const est::EstimatorReport& r, std::ostream& os) {
+  const auto& m = r.model;
+  const bool absolute = r.residual == est::ResidualKind::Absolute;
+  const std::string sse_unit = absolute ? "MPa^2" : "(ln ratio)^2";
+  const auto paper = r.paper_params.to_array();
+  const auto start = est::kPaperInitial.to_array();
+  std::string fixed_list;
+  for (const auto& f : r.fixed_names) fixed_list += (fixed_list.empty() ? "" : ", ") + f;
+
+  os << "Estimator of the parallel-bond normal strength, seed 000 eq. 2-5\n"
+     << "data: " << r.source << " (" << r.rows << " mixes); residual: " << est::to_string(r.residual)
+     << (absolute ? " (SSE in MPa^2, as the paper)" : " (ln(predicted/measured))") << "; solver: Ceres LM\n\n";
+
+  os << "Parameters (Table 3 layout)\n";
+  TextTable params;
+  params.header = {"parameter", "unit", "start", "paper Table 3", "all five free", "this fit", "std. error"};
+  for (std::size_t k = 0; k < m.parameter_count(); ++k) {
+    const bool is_fixed = r.fit.fixed[k];
+    params.rows.push_back({m.parameters[k].name, m.parameters[k].unit, sig(start[k]), sig(paper[k], 5),
+                           sig(r.paper_style_fit.params[k], 5),
+                           sig(r.fit.params[k], 5) + (is_fixed ? " (fixed)" : ""),
+                           is_fixed ? "-" : std_err(r.uncertainty.std_error[k])});
+  }
+  params.rows.push_back({"f_ratio*c_density", "kg/m^3", sig(start[est::kFRatio] * start[est::kCDensity]),
+                         sig(paper[est::kFRatio] * paper[est::kCDensity], 5),
+                         sig(r.paper_style_fit.params[est::kFRatio] * r.paper_style_fit.params[est::kCDensity], 5),
+                         sig(r.fit.params[est::kFRatio] * r.fit.params[est::kCDensity], 5), ""});
+  for (const auto& q : r.identifiable)
+    if (q.name == "f_ratio*c_density") params.rows.back().back() = std_err(q.std_error);
+  os << params.render() << '\n';
+
+  os << "Per mix (Table 2 layout; MPa)\n";
+  TextTable mixes;
+  mixes.header = {"mix", "density kg/m^3", "fc MPa", "measured", "paper", "err %", "this fit", "err %",
+                  "leverage", "LOO", "LOO err %"};
+  for (std::size_t i = 0; i < r.own.rows.size(); ++i) {
+    const auto& o = r.own.rows[i];
+    const auto& p = r.paper.rows[i];
+    const auto& x = r.model.rows[i].base;
+    const auto& loo = r.loo.rows[i];
+    mixes.rows.push_back({o.name, fixed(x.density_kg_m3, 0), fixed(x.fc_pa / kMPa, 1), fixed(o.measured_pa / kMPa, 1),
+                          fixed(p.predicted_pa / kMPa, 2), pct(p.rel_error), fixed(o.predicted_pa / kMPa, 2),
+                          pct(o.rel_error), fixed(r.leverage[i], 3),
+                          loo.predicted_pa ? fixed(*loo.predicted_pa / kMPa, 2) : "undefined",
+                          loo.rel_error ? pct(*loo.rel_error) : "-"});
+  }
+  os << mixes.render() << '\n';
+
+  TextTable summary;
+  summary.header = {"", "SSE " + sse_unit, "mean |err| %", "max |err| %", "at"};
+  auto add = [&](const std::string& label, const est::Evaluation& e) {
+    summary.rows.push_back({label, sig(e.sse(r.residual), 5), pct(e.mean_abs_rel_error), pct(e.max_abs_rel_error),
+                            e.rows.empty() ? "" : e.rows[e.max_row].name});
+  };
+  add("paper Table 3", r.paper);
+  add("all five free (paper's procedure)", r.paper_style);
+  add("this fit (" + (fixed_list.empty() ? std::string("none fixed") : fixed_list + " fixed") + ")", r.own);
+  os << summary.render();
+  const bool mean_ok = r.paper.mean_abs_rel_error < 0.02, max_ok = r.paper.max_abs_rel_error < 0.035;
+  os << "The paper states mean error < 2 % and max < 3.5 % for Table 3: here mean " << pct(r.paper.mean_abs_rel_error)
+     << " % (" << (mean_ok ? "holds" : "does not hold") << "), max " << pct(r.paper.max_abs_rel_error) << " % at "
+     << r.paper.rows[r.paper.max_row].name << " (" << (max_ok ? "holds" : "does not hold, just above the claim")
+     << ").\n";
+  const double gain = r.paper.sse(r.residual) - r.own.sse(r.residual);
+  os << "Our fit's SSE is " << (gain >= 0.0 ? "below" : "above") << " the published parameters' by "
+     << sig(std::abs(gain), 3) << " " << sse_unit << ": Table 3 is "
+     << (gain > 1e-9 ? "not the exact least-squares optimum of these data" : "at the optimum") << ".\n";
+  if (r.own.max_abs_rel_error > r.paper.max_abs_rel_error)
+    os << "Yet our max error is larger (" << pct(r.own.max_abs_rel_error) << " % at " << r.own.rows[r.own.max_row].name
+       << "): "
+       << (absolute ? "absolute residuals weight the strong mixes, --residual relative weights every mix alike"
+                    : "the least-squares optimum does not minimise the largest error")
+       << ".\n";
+  os << '\n';
+
+  os << "Diagnostics\n";
+  os << "- Jacobian at the optimum (w.r.t. ln p, columns scaled to unit length): rank " << r.at_optimum.rank << " of "
+     << r.at_optimum.parameters << "; singular values";
+  for (const double s : r.at_optimum.singular_values) os << ' ' << sig(s, 3);
+  os << ".\n";
+  if (r.at_optimum.unidentifiable.empty()) {
+    os << "- Every parameter is determined by the data.\n";
+  }
+  for (const auto& g : r.at_optimum.unidentifiable) {
+    const auto names = est::names_of(m, g);
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    os << "- The data cannot separate {" << list << "}";
+    if (names.size() == 2 && names[0] == "f_ratio" && names[1] == "c_density")
+      os << ": they enter eq. 2 only as the product f_ratio*c_density/rho, so any split with the same product "
+            "fits equally well";
+    else if (names.size() == 1)
+      os << ": no mix in the data depends on it";
+    os << ".\n";
+  }
+  if (!fixed_list.empty())
+    os << "- This fit holds " << fixed_list << " at the start value; the free parameters are then identifiable (rank "
+       << r.free_at_optimum.rank << " of " << r.free_at_optimum.parameters << ", condition number "
+       << sig(r.free_at_optimum.condition_number, 3) << ").\n";
+  if (r.uncertainty.ok) {
+    os << "- Identifiable set with standard errors (Ceres covariance, scaled by the residual variance "
+       << sig(r.uncertainty.residual_variance, 3) << " " << sse_unit << " on " << r.uncertainty.dof
+       << " degrees of freedom):";
+    for (const auto& q : r.identifiable)
+      os << (&q == &r.identifiable.front() ? " " : "; ") << q.name << " = " << sig(q.value, 5) << " +- "
+         << std_err(q.std_error) << (q.unit == "-" ? "" : " " + q.unit) << " (" << pct(q.rel_std_error, 1) << " %)";
+    os << ".\n";
+  } else {
+    os << "- No standard errors: " << r.uncertainty.message << ".\n";
+  }
+  for (std::size_t i = 0; i < r.leverage.size(); ++i) {
+    if (r.leverage[i] < 1.0 - est::kLeverageOneTolerance) continue;
+    std::string alone;
+    for (const auto& n : r.loo.rows[i].undetermined) alone += (alone.empty() ? "" : ", ") + n;
+    os << "- " << r.own.rows[i].name << " has leverage 1: without it the data do not determine "
+       << (alone.empty() ? std::string("its prediction") : alone) << ", so it is fitted exactly ("
+       << pct(r.own.rows[i].rel_error) << " %), its error says nothing about the model, and its leave-one-out "
+       << "prediction is undefined.\n";
+  }
+  if (r.loo.mean_abs_rel_error)
+    os << "- Leave-one-out prediction error: mean " << pct(*r.loo.mean_abs_rel_error) << " %, max "
+       << pct(*r.loo.max_abs_rel_error) << " % over the " << (r.rows - r.loo.undefined)
+       << " mixes where it is defined (in-sample mean " << pct(r.own.mean_abs_rel_error) << " %).\n";
+  else
+    os << "- Leave-one-out prediction error is undefined for every mix.\n";
+  const auto& sf = r.starts_free;
+  os << "- Starting points (" << sf.fits.size() << " starts, each free parameter drawn log-uniformly within x/"
+     << sig(4.0, 2) << " of the paper's start): all five free, " << sf.reached_best << " reach the best SSE "
+     << sig(sf.best_sse, 6);
+  if (sf.reached_best > 0)
+    os << ", with f_ratio from " << sig(sf.min_param[est::kFRatio], 3) << " to " << sig(sf.max_param[est::kFRatio], 3)
+       << " and c_density from " << sig(sf.min_param[est::kCDensity], 4) << " to "
+       << sig(sf.max_param[est::kCDensity], 4) << " while their product agrees to a relative "
+       << sig(r.free_product_spread - 1.0, 2);
+  os << "; the split a fit reports (the paper's f_ratio " << sig(paper[est::kFRatio], 3) << ", ours "
+     << sig(r.paper_style_fit.params[est::kFRatio], 3) << " from the same start) comes from the solver's path, "
+     << "not from the data.\n";
+  const auto& sx = r.starts_fixed;
+  double worst_rel = 0.0;
+  for (std::size_t k = 0; k < m.parameter_count(); ++k)
+    if (sx.reached_best > 0 && sx.max_param[k] > 0.0)
+      worst_rel = std::max(worst_rel, sx.max_param[k] / sx.min_param[k] - 1.0);
+  os << "- This fit from the same starts: " << sx.reached_best << " of " << sx.fits.size()
+     << " reach the best SSE; their parameters agree to a relative " << sig(worst_rel, 2) << ".\n";
+  os << "- Solver: " << r.fit.solver.termination << " after " << r.fit.solver.iterations
+     << " iterations; whole analysis " << fixed(1e3 * r.elapsed_s, 1) << " ms.\n";
+}
+
+int run_fit(const FitArgs& a) {
+  const auto kind = est::parse_residual_kind(a.residual);
+  if (!kind) throw dem::InputError("--residual '" + a.residual + "': expected absolute or relative");
+  const auto path = a.csv.empty() ? est::bundled_dataset() : std::filesystem::path(a.csv);
+  const est::Dataset data = est::load_dataset(path);
+  est::EstimatorOptions options;
+  options.residual = *kind;
+  options.multi_start.starts = a.starts;
+  const est::EstimatorReport report = est::run_estimator(data, options);
+  if (!a.save.empty())
+    write_text_file(a.save, est::to_json_text(est::make_saved_params(data, report.fit, report.fixed_names)));
+  if (a.json) {
+    print_json(report_json(report));
+  } else {
+    print_report(report, std::cout);
+    if (!a.save.empty()) std::cout << "parameters saved to " << a.save << '\n';
+  }
+  return report.fit.solver.usable ? 0 : 3;
+}
+
+int run_predict(const PredictArgs& a) {
+  est::MixInput x;
+  const auto agg = dem::parse_aggregate(a.aggregate);
+  if (!agg) throw dem::InputError("--aggregate '" + a.aggregate + "': unknown aggregate (gravel|crushed|lightweight)");
+  const auto grad = dem::parse_grading(a.grading);
+  if (!grad) throw dem::InputError("--grading '" + a.grading + "': unknown grading (A|C|N)");
+  if (!(std::isfinite(a.density_kg_m3) && a.density_kg_m3 > 0.0))
+    throw dem::InputError("--density-kg-m3 must be > 0");
+  if (!(std::isfinite(a.fc_mpa) && a.fc_mpa > 0.0)) throw dem::InputError("--fc-mpa must be > 0");
+  x.aggregate = *agg;
+  x.grading = *grad;
+  x.density_kg_m3 = a.density_kg_m3;
+  x.fc_pa = a.fc_mpa * kMPa;
+  const est::SavedParams saved = a.params.empty() ? est::paper_saved_params() : est::load_params(a.params);
+  const double pb_pa = est::predict_pb_pa(saved.params, x);
+  const auto p = saved.params.to_array();
+  const auto f = est::base_factors(p.data(), x);
+  const auto warnings = est::extrapolation_warnings(saved, x);
+  if (a.json) {
+    json factors = {{"lightweight", f[0]}, {"crushed", f[1]}, {"nofines", f[2]}, {"ratio", f[3]}, {"density", f[4]}};
+    json params = json::object();
+    for (std::size_t k = 0; k < est::kBaseParameterCount; ++k) params[std::string(est::kBaseParameterNames[k])] = p[k];
+    print_json({{"pb_strength_mpa", pb_pa / kMPa}, {"factors", factors}, {"params", params},
+                {"params_source", saved.source}, {"warnings", warnings}});
+  } else {
+    std::cout << "estimated parallel-bond normal strength: " << fixed(pb_pa / kMPa, 3) << " MPa\n"
+              << "factors (eq. 2-5): f_L " << sig(f[0], 5) << ", f_C " << sig(f[1], 5) << ", f_NF " << sig(f[2], 5)
+              << ", f_R " << sig(f[3], 5) << ", f_D " << sig(f[4], 5) << "\n"
+              << "parameters: " << (a.params.empty() ? std::string("seed 000 Table 3 (published)") : a.params)
+              << '\n';
+    for (const auto& w : warnings) std::cerr << "warning: " << w << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_estimator_command(CLI::App& app, CommandContext& ctx) {
+  auto* cmd = app.add_subcommand("estimator", "Estimate the parallel-bond normal strength from lab data (seed 000)");
+  cmd->require_subcommand(1);
+
+  auto fit_args = std::make_shared<FitArgs>();
+  auto* fit = cmd->add_subcommand("fit", "Fit the five-factor model (Ceres LM) and report diagnostics");
+  fit->add_option("csv", fit_args->csv,
+                  "data CSV with name,aggregate,grading,density_kg_m3,fc_mpa,pb_strength_mpa "
+                  "(default: bundled datasets/no_fines_concrete.csv)");
+  fit->add_option("--residual", fit_args->residual, "absolute (MPa, the paper's SSE) or relative (ln ratio)")
+      ->check(CLI::IsMember({"absolute", "relative"}));
+  fit->add_flag("--json", fit_args->json, "print exactly one JSON object to stdout");
+  fit->add_option("--save", fit_args->save, "write the fitted parameters to this JSON file");
+  fit->add_option("--starts", fit_args->starts, "number of starting points for the sensitivity check")
+      ->check(CLI::Range(1, 1000));
+  fit->callback([fit_args, &ctx] { ctx.exit_code = run_fit(*fit_args); });
+
+  auto predict_args = std::make_shared<PredictArgs>();
+  auto* predict = cmd->add_subcommand("predict", "Estimate sigma_pb of one mix");
+  predict->add_option("--aggregate", predict_args->aggregate, "gravel|crushed|lightweight")->required();
+  predict->add_option("--grading", predict_args->grading, "A|C|N")->required();
+  predict->add_option("--density-kg-m3", predict_args->density_kg_m3, "density (kg/m^3)")->required();
+  predict->add_option("--fc-mpa", predict_args->fc_mpa, "cube compressive strength (MPa)")->required();
+  predict->add_option("--params", predict_args->params,
+                      "parameter file from `estimator fit --save` (default: seed 000 Table 3)");
+  predict->add_flag("--json", predict_args->json, "print exactly one JSON object to stdout");
+  predict->callback([predict_args, &ctx] { ctx.exit_code = run_predict(*predict_args); });
+}
+
+}  // namespace demcal::cli
