@@ -286,8 +286,8 @@ void print_report(const est::EstimatorReport& r, std::ostream& os) {
   else
     os << "- Leave-one-out prediction error is undefined for every mix.\n";
   const auto& sf = r.starts_free;
-  os << "- Starting points (" << sf.fits.size() << " starts, each free parameter drawn log-uniformly within x/"
-     << sig(4.0, 2) << " of the paper's start): all five free, " << sf.reached_best << " reach the best SSE "
+  os << "- Starting points (" << sf.fits.size() << " starts: the paper's, then each parameter drawn log-uniformly "
+     << "within a factor " << sig(r.multi_start_spread, 3) << " of it): all five free, " << sf.reached_best << " reach the best SSE "
      << sig(sf.best_sse, 6);
   if (sf.reached_best > 0)
     os << ", with f_ratio from " << sig(sf.min_param[est::kFRatio], 3) << " to " << sig(sf.max_param[est::kFRatio], 3)

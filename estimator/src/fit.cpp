@@ -41,9 +41,9 @@ FitResult fit(const BoundModel& model, const Dataset& data, const FitOptions& op
   solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   solver_options.linear_solver_type = ceres::DENSE_QR;
   solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = 1e-14;
-  solver_options.gradient_tolerance = 1e-16;
-  solver_options.parameter_tolerance = 1e-12;
+  solver_options.function_tolerance = 1e-18;
+  solver_options.gradient_tolerance = 1e-11;
+  solver_options.parameter_tolerance = 1e-14;
   solver_options.num_threads = 1;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;

@@ -125,6 +125,7 @@ EstimatorReport run_estimator(const Dataset& data, const EstimatorOptions& optio
     hi = std::max(hi, product);
   }
   rep.free_product_spread = hi > 0.0 ? hi / lo : kNaN;
+  rep.multi_start_spread = options.multi_start.log_spread;
   rep.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }

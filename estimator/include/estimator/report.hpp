@@ -62,6 +62,7 @@ struct EstimatorReport {
   MultiStartResult starts_fixed;    ///< the reported (identifiable) fit
   /// Spread (max / min) of f_ratio*c_density over the free starts that reached the best SSE.
   double free_product_spread = 0.0;
+  double multi_start_spread = 0.0;  ///< MultiStartOptions::log_spread used
   double elapsed_s = 0.0;
 };
 
