@@ -219,10 +219,10 @@ void print_report(const est::EstimatorReport& r, std::ostream& os) {
   add("this fit (" + (fixed_list.empty() ? std::string("none fixed") : fixed_list + " fixed") + ")", r.own);
   os << summary.render();
   const bool mean_ok = r.paper.mean_abs_rel_error < 0.02, max_ok = r.paper.max_abs_rel_error < 0.035;
-  os << "The paper states mean error < 2 % and max < 3.5 % for Table 3: here mean " << pct(r.paper.mean_abs_rel_error)
-     << " % (" << (mean_ok ? "holds" : "does not hold") << "), max " << pct(r.paper.max_abs_rel_error) << " % at "
-     << r.paper.rows[r.paper.max_row].name << " (" << (max_ok ? "holds" : "does not hold, just above the claim")
-     << ").\n";
+  os << "Seed 000 states mean error < 2 % and max < 3.5 % for Table 3 on its Table 2; on these data Table 3 gives mean "
+     << pct(r.paper.mean_abs_rel_error) << " % (" << (mean_ok ? "within" : "over") << "), max "
+     << pct(r.paper.max_abs_rel_error) << " % at " << r.paper.rows[r.paper.max_row].name << " ("
+     << (max_ok ? "within" : "over") << ").\n";
   const double gain = r.paper.sse(r.residual) - r.own.sse(r.residual);
   os << "Our fit's SSE is " << (gain >= 0.0 ? "below" : "above") << " the published parameters' by "
      << sig(std::abs(gain), 3) << " " << sse_unit << ": Table 3 is "
@@ -247,12 +247,14 @@ void print_report(const est::EstimatorReport& r, std::ostream& os) {
     const auto names = est::names_of(m, g);
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    if (names.size() == 1) {
+      os << "- The data do not determine " << list << ": no mix in the data depends on it.\n";
+      continue;
+    }
     os << "- The data cannot separate {" << list << "}";
     if (names.size() == 2 && names[0] == "f_ratio" && names[1] == "c_density")
       os << ": they enter eq. 2 only as the product f_ratio*c_density/rho, so any split with the same product "
             "fits equally well";
-    else if (names.size() == 1)
-      os << ": no mix in the data depends on it";
     os << ".\n";
   }
   if (!fixed_list.empty())
@@ -282,7 +284,16 @@ void print_report(const est::EstimatorReport& r, std::ostream& os) {
   if (r.loo.mean_abs_rel_error)
     os << "- Leave-one-out prediction error: mean " << pct(*r.loo.mean_abs_rel_error) << " %, max "
        << pct(*r.loo.max_abs_rel_error) << " % over the " << (r.rows - r.loo.undefined)
-       << " mixes where it is defined (in-sample mean " << pct(r.own.mean_abs_rel_error) << " %).\n";
+       << " mixes where it is defined (in-sample mean " << pct(r.own.mean_abs_rel_error) << " % over all "
+       << r.rows << [&] {
+            if (r.loo.undefined == 0) return std::string();
+            double sum = 0.0;
+            for (std::size_t i = 0; i < r.own.rows.size(); ++i)
+              if (r.loo.rows[i].rel_error) sum += std::abs(r.own.rows[i].rel_error);
+            return ", " + pct(sum / static_cast<double>(r.rows - r.loo.undefined)) + " % over the same " +
+                   std::to_string(r.rows - r.loo.undefined);
+          }()
+       << ").\n";
   else
     os << "- Leave-one-out prediction error is undefined for every mix.\n";
   const auto& sf = r.starts_free;

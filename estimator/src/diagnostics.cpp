@@ -111,6 +111,13 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& jacobian) {
   const auto n = jacobian.cols();
   id.parameters = static_cast<std::size_t>(n);
   if (n == 0) return id;
+  if (jacobian.rows() == 0) {  // no data: nothing is determined, each parameter on its own
+    id.singular_values.assign(static_cast<std::size_t>(n), 0.0);
+    id.condition_number = kNaN;
+    id.null_space = Eigen::MatrixXd::Identity(n, n);
+    for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) id.unidentifiable.push_back({j});
+    return id;
+  }
   const Eigen::MatrixXd jn = normalise_columns(jacobian);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(jn, Eigen::ComputeFullV);
   const auto& s = svd.singularValues();

@@ -242,3 +242,24 @@ TEST(EstimatorDiagnostics, ReportNamesTheProductAndRunsFast) {
 }
 
 }  // namespace
+
+namespace {
+
+// Degenerate data sets are reported, not crashed on: one mix determines only f_ratio*c_density.
+TEST(EstimatorDiagnostics, SingleMixDataSet) {
+  const auto data = est::parse_dataset("name,aggregate,grading,density_kg_m3,fc_mpa,pb_strength_mpa\n"
+                                       "m,gravel,A,2300,30,24\n",
+                                       "one.csv");
+  const auto r = est::run_estimator(data);
+  EXPECT_EQ(r.at_optimum.rank, 1u);
+  EXPECT_EQ(r.fixed_names, (std::vector<std::string>{"c_lightweight", "f_crushed", "c_nofines", "f_ratio"}));
+  EXPECT_LT(r.own.max_abs_rel_error, 1e-9);
+  EXPECT_FALSE(r.uncertainty.ok);  // no degrees of freedom
+  EXPECT_EQ(r.loo.undefined, 1u);
+  EXPECT_FALSE(r.loo.mean_abs_rel_error.has_value());
+  const auto none = est::analyse_identifiability(Eigen::MatrixXd(0, 3));
+  EXPECT_EQ(none.rank, 0u);
+  EXPECT_EQ(none.unidentifiable.size(), 3u);
+}
+
+}  // namespace
