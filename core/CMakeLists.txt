@@ -31,3 +31,18 @@ add_library(demcal_core
 add_library(dem::core ALIAS demcal_core)
 target_include_directories(demcal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE demcal_warnings)
+
+# dem::plot — PNG charts for reports; the only target that links libpng.
+add_library(demcal_plot
+  src/plot/annotations.cpp
+  src/plot/chart.cpp
+  src/plot/font.cpp
+  src/plot/layout.cpp
+  src/plot/marks.cpp
+  src/plot/png_writer.cpp
+  src/plot/raster.cpp
+  src/plot/ticks.cpp
+)
+add_library(dem::plot ALIAS demcal_plot)
+target_include_directories(demcal_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(demcal_plot PUBLIC demcal_util PRIVATE PNG::PNG demcal_warnings)

@@ -12,9 +12,9 @@
 namespace dem::plot::font {
 
 inline constexpr int kColumns = 5;
-inline constexpr int kRows = 9;         ///< rows 0..6 stand on the baseline, 7..8 are descenders
-inline constexpr int kAscentRows = 7;   ///< cap height
-inline constexpr int kSpaceAdvance = 3; ///< advance of ' ' (a glyph without ink)
+inline constexpr int kRows = 9;          ///< rows 0..6 stand on the baseline, 7..8 are descenders
+inline constexpr int kAscentRows = 7;    ///< cap height
+inline constexpr int kSpaceAdvance = 3;  ///< advance of ' ' (a glyph without ink)
 
 /// One glyph: bit (kColumns - 1 - c) of rows[r] is the pixel at column c, row r.
 struct Glyph {

@@ -99,7 +99,8 @@ Canvas::Canvas(int width, int height, Rgb background)
 Rgb Canvas::pixel(int x, int y) const {
   if (x < 0 || y < 0 || x >= width_ || y >= height_) return 0;
   const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
-                         static_cast<std::size_t>(x)) * 3;
+                         static_cast<std::size_t>(x)) *
+                        3;
   return (Rgb{rgb_[i]} << 16) | (Rgb{rgb_[i + 1]} << 8) | Rgb{rgb_[i + 2]};
 }
 
@@ -115,7 +116,8 @@ void Canvas::blend(int x, int y, Rgb colour, double alpha) {
   if (alpha <= 0.0) return;
   alpha = std::min(alpha, 1.0);
   const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
-                         static_cast<std::size_t>(x)) * 3;
+                         static_cast<std::size_t>(x)) *
+                        3;
   const double src[3] = {static_cast<double>((colour >> 16) & 0xFF),
                          static_cast<double>((colour >> 8) & 0xFF),
                          static_cast<double>(colour & 0xFF)};
@@ -273,7 +275,7 @@ void Canvas::draw_text(int x, int y, std::string_view utf8, int scale, Rgb colou
           continue;
         }
         const int u = pen + (col - g.first_column) * scale;  // along the text
-        const int v = row * scale;                          // down from the glyph top
+        const int v = row * scale;                           // down from the glyph top
         if (direction == TextDirection::Right) {
           fill_rect(x + u, y + v, x + u + scale - 1, y + v + scale - 1, colour);
         } else {

@@ -10,6 +10,10 @@
 namespace dem::plot {
 namespace {
 
+constexpr double kMinStep = 1e-300;
+constexpr int kMinExponent = -307;
+constexpr int kMaxExponent = 308;
+
 /// The double nearest to 10^e for |e| <= 22 (both operands of the division are exact), so that
 /// ticks equal the decimal literals they print as.
 double pow10(int e) {
@@ -30,7 +34,8 @@ struct Step {
 };
 
 Step decompose_nice(double span, int target_count) {
-  const double raw = span / std::max(1, target_count);
+  // Steps below kMinStep would be denormal: a span that thin is widened by the callers anyway.
+  const double raw = std::max(span / std::max(1, target_count), kMinStep);
   int e = static_cast<int>(std::floor(std::log10(raw)));
   double f = raw / pow10(e);
   if (f >= 10.0) {  // log10 rounding just below a power of ten
@@ -93,10 +98,11 @@ double nice_step(double span, int target_count) {
 std::vector<double> nice_ticks(double lo, double hi, int target_count) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) return {};
   if (lo > hi) std::swap(lo, hi);
-  if (lo == hi) {
-    const double widen = lo == 0.0 ? 1.0 : 0.1 * std::abs(lo);
-    lo -= widen;
-    hi += widen;
+  if (!(hi - lo > kMinStep)) {
+    const double widen = 0.1 * std::max(std::abs(lo), std::abs(hi));
+    const double by = widen > kMinStep ? widen : 1.0;  // 0 and denormals: widen by 1
+    lo -= by;
+    hi += by;
   }
   const double span = hi - lo;
   if (!std::isfinite(span)) return {lo, hi};
@@ -114,9 +120,11 @@ std::vector<double> nice_ticks(double lo, double hi, int target_count) {
 
 std::vector<double> log_ticks(double lo, double hi, int max_count) {
   if (!(lo > 0.0) || !(hi >= lo) || !std::isfinite(hi)) return {};
-  const int e0 = decade_floor(lo);
+  // Exponents stay within normal doubles: 1e-307 > DBL_MIN and 1e308 < DBL_MAX.
+  const int e0 = std::clamp(decade_floor(lo), kMinExponent, kMaxExponent);
   int e1 = decade_floor(hi);
   if (pow10(e1) < hi) ++e1;
+  e1 = std::clamp(e1, e0, kMaxExponent);
   const int n = e1 - e0 + 1;
   const int stride = std::max(1, (n + std::max(1, max_count) - 1) / std::max(1, max_count));
   // Align to multiples of the stride so that 1 (10^0) is a tick whenever it is in range.

@@ -90,10 +90,12 @@ struct Image {
 /// Where render() puts the plot frame for this chart. InputError as for render().
 [[nodiscard]] PixelRect plot_area(const Chart& chart);
 
-/// Draws the chart. InputError on inconsistent input: size out of range, x/y/y_err lengths that
-/// differ, axis min >= max, a non-positive limit on a log axis, bars mixed with series, a log
-/// value axis in a bar chart, non-finite bar ends. Empty or constant data still renders (axes
-/// widened around the value, or 0..1).
+/// Draws the chart. InputError, naming the field, on inconsistent input: size out of range;
+/// x/y/y_err lengths that differ; a negative y_err; a colour above 0xFFFFFF; an axis min/max that
+/// is non-finite, beyond ±1e300, not min < max, or non-positive on a log axis; a non-finite
+/// reference line; bars mixed with series; a log value axis or any y setting in a bar chart;
+/// non-finite bar ends or baseline; a baseline without bars. Empty or constant data still
+/// renders (axes widened around the value, or 0..1); NaN/inf points are skipped.
 [[nodiscard]] Image render(const Chart& chart);
 
 /// Renders and writes a PNG. The image goes to a temporary sibling of `path` first and is renamed

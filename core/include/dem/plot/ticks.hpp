@@ -11,12 +11,14 @@ namespace dem::plot {
 [[nodiscard]] double nice_step(double span, int target_count);
 
 /// Ticks k * step (k an integer, step from nice_step) from the largest multiple <= lo to the
-/// smallest multiple >= hi, so they cover [lo, hi]. lo > hi is swapped; lo == hi is widened by
-/// 10% of |lo| (or 1 when lo is 0). Empty when lo or hi is not finite. target_count < 1 acts as 1.
+/// smallest multiple >= hi, so they cover [lo, hi]. lo > hi is swapped; lo == hi (or a span under
+/// 1e-300) is widened by 10% of the magnitude (by 1 when that is zero or denormal). Empty when lo
+/// or hi is not finite. target_count < 1 acts as 1.
 [[nodiscard]] std::vector<double> nice_ticks(double lo, double hi, int target_count = 6);
 
 /// Powers of ten from 10^floor(log10 lo) to 10^ceil(log10 hi), every n-th decade when there are
-/// more than max_count of them. Empty unless 0 < lo <= hi and both are finite.
+/// more than max_count of them; exponents are kept within [-307, 308]. Empty unless
+/// 0 < lo <= hi and both are finite.
 [[nodiscard]] std::vector<double> log_ticks(double lo, double hi, int max_count = 12);
 
 /// Label for a linear tick that is a multiple of `step` (from nice_step): as many decimals as the
