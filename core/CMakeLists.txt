@@ -12,6 +12,7 @@ target_link_libraries(demcal_util PRIVATE demcal_warnings)
 # dem::io — the only target that links HDF5.
 add_library(demcal_io
   src/io/h5.cpp
+  src/io/packing_io.cpp
 )
 add_library(dem::io ALIAS demcal_io)
 target_include_directories(demcal_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${HDF5_INCLUDE_DIRS})
@@ -27,6 +28,7 @@ add_library(demcal_core
   src/system.cpp
   src/grading.cpp
   src/genesis.cpp
+  src/lab/uniaxial.cpp
 )
 add_library(dem::core ALIAS demcal_core)
 target_include_directories(demcal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

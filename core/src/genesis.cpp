@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numeric>
 #include <sstream>
 
@@ -21,7 +22,7 @@ namespace {
 constexpr double kGenesisDensity = 2650.0;  // kg/m3; the packing geometry does not depend on it
 constexpr int kGrowSteps = 4000;            // radius expansion (Potyondy & Cundall 2004, step 1)
 constexpr std::uint64_t kMaxRelaxSteps = 60000;
-constexpr std::uint64_t kCheckEvery = 100;
+constexpr std::uint64_t kCheckEvery = 250;
 
 struct Vessel {
   std::vector<std::size_t> wall_ids;
@@ -207,7 +208,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   }
   const double scale = std::cbrt(solid / vsum);
   for (auto& r : radius) r *= scale;
-  const double rmax = *std::max_element(radius.begin(), radius.end());
+  double rmax = *std::max_element(radius.begin(), radius.end());
   if (2.0 * rmax > 0.5 * std::min(g.width_m, g.height_m))
     throw InputError("genesis: the largest particle (" + std::to_string(2e3 * rmax) +
                      " mm) is too big for the specimen; use a finer resolution");
@@ -238,6 +239,14 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
     }
     s.particles.add(x, r, kGenesisDensity);
   }
+  // Density scaling for this static problem (as PFC does): m_i proportional to R_i makes every
+  // particle's critical time step equal, so a polydisperse packing settles as fast as a monodisperse one.
+  for (std::size_t i = 0; i < count; ++i) {
+    const double m = kGenesisDensity * 4.0 / 3.0 * units::kPi * radius[i] * rmax * rmax;
+    s.particles.mass_kg[i] = m;
+    s.particles.inv_mass_per_kg[i] = 1.0 / m;
+    s.particles.inv_inertia_per_kgm2[i] = 1.0 / (0.4 * m * radius[i] * radius[i]);
+  }
   s.dt_s = s.critical_time_step(0.5, 10);
   double rmin = *std::min_element(radius.begin(), radius.end());
   s.skin_m = 0.3 * rmin;
@@ -253,33 +262,51 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   }
   s.invalidate_neighbors();
 
-  // 2. Frictionless relaxation, 3. servo-controlled walls to the isotropic stress.
-  for (Wall& w : s.walls) {
-    w.control = WallControl::Servo;
-    w.servo_target_stress_pa = opt.isotropic_stress_pa;
-    w.servo_max_speed_mps = 0.002 * rmin / s.dt_s;
-  }
+  // 2. Frictionless relaxation and 3. installation of the isotropic stress by uniform radius scaling
+  // with the vessel fixed (Potyondy & Cundall 2004, section 3.1, steps 2-3), so the specimen keeps its
+  // nominal size. Each adjustment is followed by relaxation; the multiplier step is bounded.
   std::uint64_t relax = 0;
   bool converged = false;
+  s.background_damping_per_step = 0.002;
+  double multiplier = 1.0;
+  const double modulus = opt.contact.effective_modulus_pa;
   while (relax < kMaxRelaxSteps) {
-    update_areas(s, g);
-    s.step();
+    s.run(kCheckEvery);
     check_health(s, "isotropic stress");
-    ++relax;
-    if (relax % kCheckEvery == 0) {
-      report("isotropic stress", static_cast<double>(relax) / kMaxRelaxSteps);
-      if (stresses_within(s, opt.isotropic_stress_pa, opt.isotropic_tolerance) &&
-          s.unbalanced_force_ratio() < opt.equilibrium_ratio) {
-        converged = true;
-        break;
-      }
+    relax += kCheckEvery;
+    const double sigma = mean_wall_stress(s);
+    const double ubf = s.unbalanced_force_ratio();
+    report("isotropic stress", static_cast<double>(relax) / kMaxRelaxSteps);
+    if (std::fabs(sigma - opt.isotropic_stress_pa) <= opt.isotropic_tolerance * opt.isotropic_stress_pa &&
+        stresses_within(s, opt.isotropic_stress_pa, 3.0 * opt.isotropic_tolerance) && ubf < opt.equilibrium_ratio) {
+      converged = true;
+      break;
     }
+    const bool in_band = std::fabs(sigma - opt.isotropic_stress_pa) <= opt.isotropic_tolerance * opt.isotropic_stress_pa;
+    if (in_band) {
+      // A frictionless packing this close to jamming creeps and collapses in bursts; once the stress
+      // is installed, friction switches on so the packing can come to rest at that stress.
+      s.material.contact.friction = opt.contact.friction;
+      continue;
+    }
+    // Linear contacts: an affine radius change eps raises the mean stress by about E_c * eps (for
+    // z ~ 6, porosity ~ 0.4); step at half that rate so the packing can follow. A loose packing
+    // (hardly any wall stress) is grown faster until it jams.
+    double step = (opt.isotropic_stress_pa - sigma) / (2.0 * modulus);
+    if (sigma < 0.05 * opt.isotropic_stress_pa) step = 2e-5;
+    step = std::clamp(step, -1e-3, 2e-5);
+    multiplier *= 1.0 + step;
+    for (std::size_t i = 0; i < count; ++i) s.particles.radius_m[i] = radius[i] * multiplier;
+    s.invalidate_neighbors();
   }
   if (!converged)
     throw RunError("genesis: no equilibrium at the isotropic stress after " + std::to_string(kMaxRelaxSteps) +
                    " steps (mean wall stress " + std::to_string(mean_wall_stress(s) / units::kMPa) +
                    " MPa, unbalanced-force ratio " + std::to_string(s.unbalanced_force_ratio()) +
-                   "); likely cause: target porosity far from what the grading packs to");
+                   "); likely cause: an isotropic stress too high or too low for the contact stiffness");
+  for (double& r : radius) r *= multiplier;
+  rmin *= multiplier;
+  rmax *= multiplier;
 
   // 4. Floaters: particles with fewer than min_coordination neighbours within the bond gap.
   const double gap_tol = opt.bond_gap_ratio * 2.0 * rmin;
@@ -304,7 +331,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   p.geometry = g;
   p.seed = opt.seed;
   p.cutoff_m = cutoff;
-  p.size_scale = scale;
+  p.size_scale = scale * multiplier;
   p.lumped_mass_percent = dist.lumped_mass_percent;
   p.bond_gap_m = gap_tol;
   p.floaters_removed = removed;

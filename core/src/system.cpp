@@ -323,6 +323,7 @@ bool System::integrate() {
   auto& p = particles;
   const std::size_t n = p.size();
   const double dt = dt_s, alpha = material.local_damping;
+  const double keep = 1.0 - background_damping_per_step;
   double vmax2 = 0.0, disp2 = 0.0;
   const int nthreads = threads_used();
 #pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2, disp2)
@@ -347,6 +348,10 @@ bool System::integrate() {
     if (!p.kinematic[i]) {
       p.velocity_mps[i] += damped(f, p.velocity_mps[i], alpha) * (p.inv_mass_per_kg[i] * dt);
       p.angular_velocity_radps[i] += damped(t, p.angular_velocity_radps[i], alpha) * (p.inv_inertia_per_kgm2[i] * dt);
+      if (keep != 1.0) {
+        p.velocity_mps[i] *= keep;
+        p.angular_velocity_radps[i] *= keep;
+      }
     }
     p.position_m[i] += p.velocity_mps[i] * dt;
     const double v2 = norm2(p.velocity_mps[i]);

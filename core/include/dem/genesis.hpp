@@ -44,11 +44,11 @@ struct GenesisOptions {
   double max_size_ratio = 8.0;              ///< d_max / cut-off limit when the cut-off is chosen
   double target_porosity = 0.36;            ///< of the initial radius expansion
   double isotropic_stress_pa = 0.1e6;       ///< installed with servo walls (Potyondy & Cundall: low)
-  double isotropic_tolerance = 0.05;        ///< relative, on the mean wall stress
+  double isotropic_tolerance = 0.3;         ///< relative, on the mean wall stress
   double equilibrium_ratio = 1e-3;          ///< mean unbalanced / mean contact force
   int min_coordination = 3;                 ///< floaters: particles with fewer bond-able neighbours
   double bond_gap_ratio = 0.1;              ///< bonds across gaps < ratio * smallest diameter (seed 002)
-  ContactParams contact;                    ///< stiffness used while packing (friction is set to 0)
+  ContactParams contact;                    ///< stiffness; friction is 0 while compacting, on at rest
   std::uint64_t seed = 1;
   int threads = 0;
   std::function<void(const std::string& stage, double fraction)> progress;

@@ -26,7 +26,7 @@ struct ParallelBondParams {
   double moment_factor = 1.0;           ///< beta_bar in [0, 1]
   double tensile_strength_pa = 20e6;    ///< mean sigma_c
   double tensile_sdev_fraction = 0.0;   ///< sdev / mean of sigma_c (seed 001 sweeps 0..1)
-  double cohesion_pa = 40e6;            ///< mean c
+  double cohesion_pa = 17e6;            ///< mean c (default c/sigma_c = 0.85, see README)
   double cohesion_sdev_fraction = 0.0;  ///< sdev / mean of c
   double friction_angle_rad = 0.0;      ///< phi_bar
   [[nodiscard]] std::vector<std::string> validate() const;

@@ -43,6 +43,9 @@ class System {
   std::uint64_t steps = 0;
   double skin_m = 0.0;  ///< Verlet skin; 0 = choose 0.2 * smallest radius at the first rebuild
   int threads = 0;      ///< OpenMP threads; 0 = all available
+  /// Background viscous damping, fraction of the velocity removed per step (genesis only: it also
+  /// stops rattlers in free flight, which local damping cannot touch). 0 for the lab tests.
+  double background_damping_per_step = 0.0;
 
   /// Installs a bond between every pair whose gap is <= gap_tolerance_m (Potyondy & Cundall 2004:
   /// bonds where the gap is below a tolerance). Strengths are drawn per bond from normal distributions

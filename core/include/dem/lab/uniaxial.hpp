@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Virtual uniaxial compression test (seed 000/002): lateral walls of the genesis vessel removed,
+/// parallel bonds installed, the specimen squeezed between two rigid frictionless platens moving
+/// at a constant strain rate until the stress has dropped below a fraction of its peak.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/bonds.hpp"
+#include "dem/genesis.hpp"
+#include "dem/material.hpp"
+#include "dem/vec3.hpp"
+
+namespace dem::lab {
+
+struct UniaxialProgress {
+  double strain = 0.0, stress_pa = 0.0, peak_stress_pa = 0.0;
+  std::size_t broken = 0;
+  std::uint64_t step = 0;
+};
+
+struct UniaxialOptions {
+  double strain_rate_per_s = 0.5;      ///< platen closing speed / specimen height (both platens move)
+  double stop_fraction = 0.7;          ///< stop after the peak once stress < stop_fraction * peak
+  double max_strain = 0.02;            ///< hard stop (reported as "no peak")
+  double time_step_safety = 0.5;       ///< dt = safety * critical time step
+  std::uint64_t sample_every_steps = 20;
+  std::uint64_t bond_seed = 1;         ///< per-bond strength draw
+  int threads = 0;                     ///< 0 = all available
+  bool keep_final_state = true;
+  std::function<void(const UniaxialProgress&)> progress;  ///< called about every 500 steps
+};
+
+struct CurvePoint {
+  double strain = 0.0;          ///< axial, compression positive
+  double stress_pa = 0.0;       ///< mean platen force / cross-section, compression positive
+  double lateral_strain = 0.0;  ///< extension positive (gauge particles at the lateral faces)
+  double time_s = 0.0;
+  double top_force_n = 0.0, bottom_force_n = 0.0;
+  std::uint64_t step = 0;
+  std::uint64_t broken_tension = 0, broken_shear = 0;
+  double kinetic_energy_j = 0.0;
+};
+
+struct UniaxialResult {
+  bool ok = true;                 ///< false: the run diverged (message says why)
+  bool peak_found = false;        ///< stopped after a clear peak (not at max_strain)
+  std::string message;
+  double peak_stress_pa = 0.0;    ///< = compressive strength
+  double strain_at_peak = 0.0;
+  double young_modulus_pa = 0.0;  ///< least-squares slope between 10 % and 50 % of the peak
+  double poisson_ratio = 0.0;     ///< lateral / axial strain slope over the same window
+  double platen_imbalance_at_peak = 0.0;  ///< |F_top - F_bottom| / mean: quasi-static check (< 0.02 good)
+  std::size_t particles = 0, bonds = 0, broken_tension = 0, broken_shear = 0;
+  std::uint64_t steps = 0;        ///< loading steps (after the relaxation)
+  std::uint64_t relax_steps = 0;
+  double dt_s = 0.0;
+  double wall_seconds = 0.0;
+  int threads = 1;
+  double particle_density_kg_m3 = 0.0;
+  double cross_section_m2 = 0.0, height_m = 0.0;
+  double mean_coordination = 0.0; ///< bonds per particle at the start
+  std::vector<CurvePoint> curve;
+  std::vector<BreakEvent> breaks;
+  std::vector<Vec3> final_position_m, final_velocity_mps;
+  std::vector<double> radius_m;
+  std::vector<std::array<std::uint32_t, 2>> bond_ends;
+  std::vector<BondStatus> bond_status;
+};
+
+/// Runs the test on a packing; bulk density sets the particle density (mass = rho_bulk * V).
+/// A numerical failure is returned as ok == false with a message naming the likely cause.
+[[nodiscard]] UniaxialResult run_uniaxial(const Packing& packing, double bulk_density_kg_m3,
+                                          const MaterialParams& material, const UniaxialOptions& options);
+
+}  // namespace dem::lab
