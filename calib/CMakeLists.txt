@@ -1,1 +1,16 @@
-# dem::calib — see issue 4
+# dem::calib — per-mix bond-strength calibration (issue 4): UCS tasks and the executor, the search
+# (the only target that links NLopt), history files, the savings campaign and its report.
+add_library(demcal_calib
+  src/task.cpp
+  src/executor.cpp
+  src/search.cpp
+  src/nlopt_driver.cpp
+  src/calibrate.cpp
+  src/history.cpp
+)
+add_library(dem::calib ALIAS demcal_calib)
+target_include_directories(demcal_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(demcal_calib
+  PUBLIC dem::core dem::io dem::estimator
+  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json demcal_warnings)
+target_compile_definitions(demcal_calib PRIVATE DEMCAL_GIT_REV="${DEMCAL_GIT_REV}")

@@ -1,0 +1,444 @@
+// SPDX-License-Identifier: MIT
+#include "calib/task.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <system_error>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "dem/error.hpp"
+#include "dem/io/packing_io.hpp"
+#include "dem/random.hpp"
+
+namespace calib {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// ---- JSON of the core's option structs (every field; keep in step with the headers) ----
+
+json fractions_json(const std::vector<dem::SieveFraction>& fr) {
+  json a = json::array();
+  for (const auto& f : fr) a.push_back({{"lower_m", f.lower_m}, {"upper_m", f.upper_m}, {"mass_percent", f.mass_percent}});
+  return a;
+}
+
+std::vector<dem::SieveFraction> fractions_from(const json& a) {
+  std::vector<dem::SieveFraction> fr;
+  for (const auto& f : a) fr.push_back({f.at("lower_m").get<double>(), f.at("upper_m").get<double>(),
+                                        f.at("mass_percent").get<double>()});
+  return fr;
+}
+
+json contact_json(const dem::ContactParams& c) {
+  return {{"effective_modulus_pa", c.effective_modulus_pa}, {"stiffness_ratio", c.stiffness_ratio},
+          {"friction", c.friction}};
+}
+
+dem::ContactParams contact_from(const json& j) {
+  dem::ContactParams c;
+  c.effective_modulus_pa = j.at("effective_modulus_pa");
+  c.stiffness_ratio = j.at("stiffness_ratio");
+  c.friction = j.at("friction");
+  return c;
+}
+
+json material_json(const dem::MaterialParams& m) {
+  const auto& b = m.bond;
+  return {{"contact", contact_json(m.contact)},
+          {"bond",
+           {{"radius_multiplier", b.radius_multiplier}, {"effective_modulus_pa", b.effective_modulus_pa},
+            {"stiffness_ratio", b.stiffness_ratio}, {"moment_factor", b.moment_factor},
+            {"tensile_strength_pa", b.tensile_strength_pa}, {"tensile_sdev_fraction", b.tensile_sdev_fraction},
+            {"cohesion_pa", b.cohesion_pa}, {"cohesion_sdev_fraction", b.cohesion_sdev_fraction},
+            {"friction_angle_rad", b.friction_angle_rad}}},
+          {"wall", {{"modulus_pa", m.wall.modulus_pa}, {"friction", m.wall.friction}}},
+          {"local_damping", m.local_damping}};
+}
+
+dem::MaterialParams material_from(const json& j) {
+  dem::MaterialParams m;
+  m.contact = contact_from(j.at("contact"));
+  const json& b = j.at("bond");
+  m.bond.radius_multiplier = b.at("radius_multiplier");
+  m.bond.effective_modulus_pa = b.at("effective_modulus_pa");
+  m.bond.stiffness_ratio = b.at("stiffness_ratio");
+  m.bond.moment_factor = b.at("moment_factor");
+  m.bond.tensile_strength_pa = b.at("tensile_strength_pa");
+  m.bond.tensile_sdev_fraction = b.at("tensile_sdev_fraction");
+  m.bond.cohesion_pa = b.at("cohesion_pa");
+  m.bond.cohesion_sdev_fraction = b.at("cohesion_sdev_fraction");
+  m.bond.friction_angle_rad = b.at("friction_angle_rad");
+  m.wall.modulus_pa = j.at("wall").at("modulus_pa");
+  m.wall.friction = j.at("wall").at("friction");
+  m.local_damping = j.at("local_damping");
+  return m;
+}
+
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+std::optional<double> optional_from(const json& j) {
+  return j.is_null() ? std::nullopt : std::optional<double>(j.get<double>());
+}
+
+json genesis_json(const dem::GenesisOptions& g) {
+  return {{"shape", std::string(dem::to_string(g.geometry.shape))},
+          {"width_m", g.geometry.width_m},
+          {"height_m", g.geometry.height_m},
+          {"resolution", std::string(dem::to_string(g.resolution))},
+          {"target_particles", optional_json(g.target_particles)},
+          {"cutoff_m", optional_json(g.cutoff_m)},
+          {"max_size_ratio", g.max_size_ratio},
+          {"target_porosity", g.target_porosity},
+          {"isotropic_stress_pa", g.isotropic_stress_pa},
+          {"isotropic_tolerance", g.isotropic_tolerance},
+          {"equilibrium_ratio", g.equilibrium_ratio},
+          {"min_coordination", g.min_coordination},
+          {"bond_gap_ratio", g.bond_gap_ratio},
+          {"contact", contact_json(g.contact)},
+          {"seed", g.seed},
+          {"threads", g.threads}};
+}
+
+dem::GenesisOptions genesis_from(const json& j) {
+  dem::GenesisOptions g;
+  const std::string shape = j.at("shape");
+  g.geometry.shape = shape == "cylinder" ? dem::Shape::Cylinder : dem::Shape::Cube;
+  g.geometry.width_m = j.at("width_m");
+  g.geometry.height_m = j.at("height_m");
+  const auto r = dem::parse_resolution(j.at("resolution").get<std::string>());
+  if (!r) throw dem::InputError("task JSON: unknown resolution");
+  g.resolution = *r;
+  g.target_particles = optional_from(j.at("target_particles"));
+  g.cutoff_m = optional_from(j.at("cutoff_m"));
+  g.max_size_ratio = j.at("max_size_ratio");
+  g.target_porosity = j.at("target_porosity");
+  g.isotropic_stress_pa = j.at("isotropic_stress_pa");
+  g.isotropic_tolerance = j.at("isotropic_tolerance");
+  g.equilibrium_ratio = j.at("equilibrium_ratio");
+  g.min_coordination = j.at("min_coordination");
+  g.bond_gap_ratio = j.at("bond_gap_ratio");
+  g.contact = contact_from(j.at("contact"));
+  g.seed = j.at("seed");
+  g.threads = j.at("threads");
+  return g;
+}
+
+json uniaxial_json(const dem::lab::UniaxialOptions& u) {
+  return {{"strain_rate_per_s", u.strain_rate_per_s}, {"stop_fraction", u.stop_fraction},
+          {"max_strain", u.max_strain},           {"time_step_safety", u.time_step_safety},
+          {"sample_every_steps", u.sample_every_steps}, {"bond_seed", u.bond_seed},
+          {"threads", u.threads},                 {"keep_final_state", u.keep_final_state}};
+}
+
+dem::lab::UniaxialOptions uniaxial_from(const json& j) {
+  dem::lab::UniaxialOptions u;
+  u.strain_rate_per_s = j.at("strain_rate_per_s");
+  u.stop_fraction = j.at("stop_fraction");
+  u.max_strain = j.at("max_strain");
+  u.time_step_safety = j.at("time_step_safety");
+  u.sample_every_steps = j.at("sample_every_steps");
+  u.bond_seed = j.at("bond_seed");
+  u.threads = j.at("threads");
+  u.keep_final_state = j.at("keep_final_state");
+  return u;
+}
+
+json standin_json(const StandInLaw& s) {
+  return {{"reference_bond_pa", s.reference_bond_pa}, {"reference_peak_pa", s.reference_peak_pa},
+          {"exponent", s.exponent},   {"packing_spread", s.packing_spread},
+          {"fail_below_pa", s.fail_below_pa}, {"delay_s", s.delay_s}, {"particles", s.particles}};
+}
+
+StandInLaw standin_from(const json& j) {
+  StandInLaw s;
+  s.reference_bond_pa = j.at("reference_bond_pa");
+  s.reference_peak_pa = j.at("reference_peak_pa");
+  s.exponent = j.at("exponent");
+  s.packing_spread = j.at("packing_spread");
+  s.fail_below_pa = j.at("fail_below_pa");
+  s.delay_s = j.at("delay_s");
+  s.particles = j.at("particles");
+  return s;
+}
+
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+json parse(std::string_view text, const char* what) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    throw dem::InputError(std::string(what) + " JSON: " + e.what());
+  }
+}
+
+// ---- packings ----
+
+// Synthetic packing of the stand-in: `n` spheres at random places in the vessel.
+dem::Packing standin_packing(const UcsTask& t) {
+  dem::Packing p;
+  p.geometry = t.genesis.geometry;
+  p.box_max_m = {p.geometry.width_m, p.geometry.width_m, p.geometry.height_m};
+  p.seed = t.genesis.seed;
+  dem::Rng rng(t.genesis.seed, "standin-packing");
+  const double r = 0.05 * p.geometry.width_m;
+  for (int i = 0; i < t.standin.particles; ++i) {
+    p.position_m.push_back({rng.uniform(r, p.box_max_m.x - r), rng.uniform(r, p.box_max_m.y - r),
+                            rng.uniform(r, p.box_max_m.z - r)});
+    p.radius_m.push_back(r * rng.uniform(0.5, 1.0));
+  }
+  p.vessel_volume_m3 = p.geometry.volume_m3();
+  for (double ri : p.radius_m) p.solid_volume_m3 += 4.0 / 3.0 * 3.14159265358979323846 * ri * ri * ri;
+  p.porosity = 1.0 - p.solid_volume_m3 / p.vessel_volume_m3;
+  p.key = task_packing_key(t);
+  return p;
+}
+
+// The stand-in's per-packing factor u in [-1, 1]: a fixed function of the stored geometry, so a
+// packing read back from the cache gives exactly the strength of the freshly made one.
+double standin_packing_factor(const dem::Packing& p) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < p.position_m.size(); ++i)
+    s += p.position_m[i].x * 1.3 + p.position_m[i].y * 0.7 + p.position_m[i].z * 1.1 + p.radius_m[i];
+  const double frac = s / p.geometry.width_m * 7.0 - std::floor(s / p.geometry.width_m * 7.0);
+  return 2.0 * frac - 1.0;
+}
+
+struct PackingLookup {
+  dem::Packing packing;
+  bool from_cache = false;
+  double genesis_seconds = 0.0;
+  std::string warning;
+};
+
+// Reads the packing from the cache, or makes it and stores it (atomically) for the next run.
+// A cache file that cannot be read (corrupt, other key) is regenerated and replaced.
+PackingLookup find_or_make_packing(const UcsTask& t, int threads) {
+  PackingLookup out;
+  const std::string key = task_packing_key(t);
+  std::filesystem::path file;
+  if (!t.cache_dir.empty()) {
+    file = dem::io::packing_cache_path(t.cache_dir, t.mix, key);
+    std::error_code ec;
+    if (std::filesystem::exists(file, ec)) {
+      try {
+        out.packing = dem::io::load_packing(file, key);
+        out.from_cache = true;
+        return out;
+      } catch (const std::exception& e) {
+        out.warning = std::string("unreadable cached packing regenerated: ") + e.what();
+      }
+    }
+  }
+  const auto t0 = Clock::now();
+  if (t.backend == Backend::StandIn) {
+    out.packing = standin_packing(t);
+  } else {
+    dem::GenesisOptions g = t.genesis;
+    g.threads = threads;
+    g.progress = nullptr;
+    out.packing = dem::generate_packing(t.fractions, g);
+  }
+  out.genesis_seconds = seconds_since(t0);
+  out.packing.wall_seconds = out.genesis_seconds;
+  if (!file.empty()) {
+    try {
+      std::filesystem::create_directories(t.cache_dir);
+      dem::io::save_packing(out.packing, file, t.mix);
+    } catch (const std::exception& e) {
+      out.warning += (out.warning.empty() ? "" : "; ") + std::string("packing not cached: ") + e.what();
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<Backend> parse_backend(std::string_view s) {
+  if (s == "dem") return Backend::Dem;
+  if (s == "standin") return Backend::StandIn;
+  return std::nullopt;
+}
+
+std::string_view to_string(Backend b) { return b == Backend::Dem ? "dem" : "standin"; }
+
+std::vector<std::string> StandInLaw::validate() const {
+  std::vector<std::string> e;
+  auto positive = [&](const char* name, double v) {
+    if (!(std::isfinite(v) && v > 0.0)) e.push_back(std::string("standin.") + name + " = " + std::to_string(v) + " must be > 0");
+  };
+  positive("reference_bond_pa", reference_bond_pa);
+  positive("reference_peak_pa", reference_peak_pa);
+  positive("exponent", exponent);
+  if (!(packing_spread >= 0.0 && packing_spread <= 0.5))
+    e.push_back("standin.packing_spread = " + std::to_string(packing_spread) + " outside [0, 0.5]");
+  if (!(fail_below_pa >= 0.0)) e.push_back("standin.fail_below_pa must be >= 0");
+  if (!(delay_s >= 0.0 && delay_s < 3600.0)) e.push_back("standin.delay_s outside [0, 3600)");
+  if (particles < 1) e.push_back("standin.particles must be >= 1");
+  return e;
+}
+
+StandInLaw standin_for_mix(const dem::Mix& mix, double fallback_pb_pa) {
+  StandInLaw s;
+  s.reference_bond_pa = mix.pb_strength_pa.value_or(fallback_pb_pa);
+  s.reference_peak_pa = mix.fc_pa;
+  return s;
+}
+
+std::string task_packing_key(const UcsTask& t) {
+  const std::string key = dem::packing_key(t.fractions, t.genesis);
+  if (t.backend == Backend::Dem) return key;
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx",
+                static_cast<unsigned long long>(dem::stream_id("standin|" + key + "|" + std::to_string(t.standin.particles))));
+  return std::string("s") + (buf + 1);  // 16 characters, starting with 's' (never a hex digit)
+}
+
+UcsOutcome run_ucs_task(const UcsTask& t, int threads) noexcept {
+  const auto t0 = Clock::now();
+  UcsOutcome out;
+  try {
+    PackingLookup found = find_or_make_packing(t, threads);
+    out.packing_key = found.packing.key;
+    out.packing_from_cache = found.from_cache;
+    out.genesis_seconds = found.genesis_seconds;
+    out.packing_genesis_seconds = found.packing.wall_seconds;
+    out.particles = found.packing.radius_m.size();
+    const auto t1 = Clock::now();
+    const double sigma = t.material.bond.tensile_strength_pa;
+    if (t.backend == Backend::StandIn) {
+      const StandInLaw& law = t.standin;
+      if (law.delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(law.delay_s));
+      if (sigma < law.fail_below_pa) {
+        out.ok = false;
+        out.message = "stand-in: simulated divergence (sigma_pb below fail_below_pa)";
+      } else {
+        const double u = standin_packing_factor(found.packing);
+        out.peak_stress_pa = law.reference_peak_pa * std::pow(sigma / law.reference_bond_pa, law.exponent) *
+                             (1.0 + law.packing_spread * u);
+        out.ok = std::isfinite(out.peak_stress_pa) && out.peak_stress_pa > 0.0;
+        out.peak_found = out.ok;
+        if (!out.ok) out.message = "stand-in: non-finite strength";
+      }
+    } else {
+      dem::lab::UniaxialOptions u = t.uniaxial;
+      u.threads = threads;
+      u.progress = nullptr;
+      u.keep_final_state = false;
+      const dem::lab::UniaxialResult r = dem::lab::run_uniaxial(found.packing, t.density_kg_m3, t.material, u);
+      out.ok = r.ok && std::isfinite(r.peak_stress_pa) && r.peak_stress_pa > 0.0;
+      out.message = r.message;
+      if (r.ok && !out.ok) out.message = "no positive peak stress (" + std::to_string(r.peak_stress_pa) + " Pa)";
+      out.peak_stress_pa = r.peak_stress_pa;
+      out.peak_found = r.peak_found;
+      out.strain_at_peak = r.strain_at_peak;
+      out.young_modulus_pa = r.young_modulus_pa;
+      out.particles = r.particles;
+      out.bonds = r.bonds;
+      out.broken_tension = r.broken_tension;
+      out.broken_shear = r.broken_shear;
+      out.steps = r.steps;
+    }
+    out.ucs_seconds = seconds_since(t1);
+    if (!found.warning.empty()) out.message += (out.message.empty() ? "" : "; ") + found.warning;
+  } catch (const std::exception& e) {
+    out.ok = false;
+    out.message = e.what();
+  } catch (...) {
+    out.ok = false;
+    out.message = "unknown exception in a UCS run";
+  }
+  out.wall_seconds = seconds_since(t0);
+  return out;
+}
+
+std::string to_json(const UcsTask& t) {
+  return dump({{"mix", t.mix},
+               {"fractions", fractions_json(t.fractions)},
+               {"density_kg_m3", t.density_kg_m3},
+               {"genesis", genesis_json(t.genesis)},
+               {"material", material_json(t.material)},
+               {"uniaxial", uniaxial_json(t.uniaxial)},
+               {"cache_dir", t.cache_dir.string()},
+               {"backend", std::string(to_string(t.backend))},
+               {"standin", standin_json(t.standin)}});
+}
+
+UcsTask task_from_json(std::string_view text) {
+  const json j = parse(text, "task");
+  try {
+    UcsTask t;
+    t.mix = j.at("mix");
+    t.fractions = fractions_from(j.at("fractions"));
+    t.density_kg_m3 = j.at("density_kg_m3");
+    t.genesis = genesis_from(j.at("genesis"));
+    t.material = material_from(j.at("material"));
+    t.uniaxial = uniaxial_from(j.at("uniaxial"));
+    t.cache_dir = j.at("cache_dir").get<std::string>();
+    const auto b = parse_backend(j.at("backend").get<std::string>());
+    if (!b) throw dem::InputError("task JSON: unknown backend");
+    t.backend = *b;
+    t.standin = standin_from(j.at("standin"));
+    return t;
+  } catch (const json::exception& e) {
+    throw dem::InputError(std::string("task JSON: ") + e.what());
+  }
+}
+
+std::string to_json(const UcsOutcome& o) {
+  return dump({{"ok", o.ok},
+               {"message", o.message},
+               {"peak_stress_pa", o.peak_stress_pa},
+               {"peak_found", o.peak_found},
+               {"strain_at_peak", o.strain_at_peak},
+               {"young_modulus_pa", o.young_modulus_pa},
+               {"particles", o.particles},
+               {"bonds", o.bonds},
+               {"broken_tension", o.broken_tension},
+               {"broken_shear", o.broken_shear},
+               {"steps", o.steps},
+               {"packing_key", o.packing_key},
+               {"packing_from_cache", o.packing_from_cache},
+               {"genesis_seconds", o.genesis_seconds},
+               {"packing_genesis_seconds", o.packing_genesis_seconds},
+               {"ucs_seconds", o.ucs_seconds},
+               {"wall_seconds", o.wall_seconds}});
+}
+
+UcsOutcome outcome_from_json(std::string_view text) {
+  const json j = parse(text, "outcome");
+  try {
+    UcsOutcome o;
+    o.ok = j.at("ok");
+    o.message = j.at("message");
+    o.peak_stress_pa = j.at("peak_stress_pa");
+    o.peak_found = j.at("peak_found");
+    o.strain_at_peak = j.at("strain_at_peak");
+    o.young_modulus_pa = j.at("young_modulus_pa");
+    o.particles = j.at("particles");
+    o.bonds = j.at("bonds");
+    o.broken_tension = j.at("broken_tension");
+    o.broken_shear = j.at("broken_shear");
+    o.steps = j.at("steps");
+    o.packing_key = j.at("packing_key");
+    o.packing_from_cache = j.at("packing_from_cache");
+    o.genesis_seconds = j.at("genesis_seconds");
+    o.packing_genesis_seconds = j.at("packing_genesis_seconds");
+    o.ucs_seconds = j.at("ucs_seconds");
+    o.wall_seconds = j.at("wall_seconds");
+    return o;
+  } catch (const json::exception& e) {
+    throw dem::InputError(std::string("outcome JSON: ") + e.what());
+  }
+}
+
+std::string canonical_json(const dem::MaterialParams& m) { return dump(material_json(m)); }
+std::string canonical_json(const dem::GenesisOptions& g) { return dump(genesis_json(g)); }
+std::string canonical_json(const dem::lab::UniaxialOptions& u) { return dump(uniaxial_json(u)); }
+
+}  // namespace calib
