@@ -13,6 +13,8 @@ struct CommandContext {
 
 void add_simulate_command(CLI::App& app, CommandContext& ctx);
 void add_estimator_command(CLI::App& app, CommandContext& ctx);
+/// `estimator discover|synthesize|study` (cli/commands/discover.cpp), registered on the estimator command.
+void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx);
 void add_calibrate_command(CLI::App& app, CommandContext& ctx);
 void add_savings_command(CLI::App& app, CommandContext& ctx);
 

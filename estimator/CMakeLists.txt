@@ -7,6 +7,13 @@ add_library(demcal_estimator
   src/diagnostics.cpp
   src/report.cpp
   src/params_io.cpp
+  src/distributions.cpp
+  src/descriptors.cpp
+  src/candidates.cpp
+  src/screen.cpp
+  src/discover.cpp
+  src/synthetic.cpp
+  src/study.cpp
 )
 add_library(dem::estimator ALIAS demcal_estimator)
 target_include_directories(demcal_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -403,6 +403,8 @@ void add_estimator_command(CLI::App& app, CommandContext& ctx) {
                       "parameter file from `estimator fit --save` (default: seed 000 Table 3)");
   predict->add_flag("--json", predict_args->json, "print exactly one JSON object to stdout");
   predict->callback([predict_args, &ctx] { ctx.exit_code = run_predict(*predict_args); });
+
+  add_discover_commands(*cmd, ctx);
 }
 
 }  // namespace demcal::cli

@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: MIT
+// The candidate catalogue of `discover`: which column gets which factor forms, and why a column is
+// skipped.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include "dem/csv.hpp"
+#include "dem/error.hpp"
+#include "estimator/discover.hpp"
+
+namespace estimator {
+namespace {
+
+constexpr std::array<std::string_view, 6> kBaseColumns = {kNameColumn, kAggregateColumn, kGradingColumn,
+                                                         kDensityColumn, kFcColumn, kTargetColumn};
+
+bool is_base_column(std::string_view name) {
+  return std::find(kBaseColumns.begin(), kBaseColumns.end(), name) != kBaseColumns.end();
+}
+
+std::string short_number(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+std::string join(const std::vector<std::string>& parts, std::string_view sep) {
+  std::string out;
+  for (const auto& p : parts) out += (out.empty() ? "" : std::string(sep)) + p;
+  return out;
+}
+
+struct ColumnKind {
+  bool numeric = false;
+  std::vector<double> values;       // numeric
+  std::vector<std::string> levels;  // text, in order of first appearance
+};
+
+// Every value a number, or none; an empty value or a mix is malformed input.
+ColumnKind classify(const Dataset& data, std::size_t col) {
+  const dem::CsvTable& t = data.table;
+  ColumnKind k;
+  std::optional<std::size_t> first_number, first_text;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string& s = t.text(r, col);
+    if (s.find_first_not_of(" \t") == std::string::npos) t.fail(r, col, "empty value (discover needs every row)");
+    const auto v = dem::parse_number(s);
+    if (v && std::isfinite(*v)) {
+      if (!first_number) first_number = r;
+      k.values.push_back(*v);
+    } else {
+      if (!first_text) first_text = r;
+      if (std::find(k.levels.begin(), k.levels.end(), s) == k.levels.end()) k.levels.push_back(s);
+    }
+  }
+  if (first_number && first_text)
+    t.fail(*first_text, col, "'" + t.text(*first_text, col) + "' is not a number, but line " +
+                                 std::to_string(t.line_numbers[*first_number]) + " has the number '" +
+                                 t.text(*first_number, col) + "' (a column is either numeric or text)");
+  k.numeric = !first_text.has_value();
+  return k;
+}
+
+}  // namespace
+
+std::string_view to_string(EffectForm form) {
+  switch (form) {
+    case EffectForm::PowerLaw: return "power_law";
+    case EffectForm::Exponential: return "exponential";
+    case EffectForm::Category: return "category";
+  }
+  return "?";
+}
+
+std::optional<EffectForm> parse_effect_form(std::string_view s) {
+  if (s == "power" || s == "power_law") return EffectForm::PowerLaw;
+  if (s == "exp" || s == "exponential") return EffectForm::Exponential;
+  if (s == "category") return EffectForm::Category;
+  return std::nullopt;
+}
+
+std::string_view to_string(CandidateStatus status) {
+  switch (status) {
+    case CandidateStatus::Testable: return "testable";
+    case CandidateStatus::Collinear: return "collinear with the model";
+    case CandidateStatus::DeterminedByOneRow: return "determined by one row";
+    case CandidateStatus::TooFewRows: return "too few rows";
+    case CandidateStatus::ColumnInModel: return "column already in the model";
+  }
+  return "?";
+}
+
+std::string Candidate::label() const {
+  switch (form) {
+    case EffectForm::PowerLaw:
+      return "(" + column + "/" + short_number(std::get<PowerLawFactor>(factor).x_ref) + ")^k";
+    case EffectForm::Exponential: {
+      const double ref = std::get<ExponentialFactor>(factor).x_ref;
+      return "exp(k*(" + column + (ref < 0.0 ? "+" : "-") + short_number(std::abs(ref)) + "))";
+    }
+    case EffectForm::Category: return "m[" + column + "]";
+  }
+  return column;
+}
+
+CandidateList list_candidates(const Dataset& data, std::span<const std::string> columns,
+                              std::span<const std::string> derived) {
+  const dem::CsvTable& t = data.table;
+  const bool explicit_list = !columns.empty();
+  std::vector<std::string> names;
+  if (explicit_list) {
+    for (const auto& c : columns) {
+      if (is_base_column(c))
+        throw dem::InputError(dem::location(data.source, t.header_line, c) +
+                              ": column is used by the base model, it cannot be a candidate effect");
+      if (!t.column(c)) {
+        const auto extra = data.extra_columns();
+        throw dem::InputError(dem::location(data.source, t.header_line, c) + ": no such column; candidate columns are: " +
+                              (extra.empty() ? std::string("none") : join(extra, ", ")));
+      }
+      if (std::find(names.begin(), names.end(), c) == names.end()) names.push_back(c);
+    }
+  } else {
+    names = data.extra_columns();
+  }
+
+  CandidateList out;
+  for (const auto& name : names) {
+    const std::size_t col = *t.column(name);
+    const bool is_derived = std::find(derived.begin(), derived.end(), name) != derived.end();
+    const ColumnKind kind = classify(data, col);
+    auto skip = [&](const std::string& reason) {
+      if (explicit_list)
+        throw dem::InputError(dem::location(data.source, t.header_line, name) + ": " + reason +
+                              ": it cannot explain residuals");
+      out.skipped.push_back({name, reason});
+    };
+    if (kind.numeric) {
+      const auto [lo, hi] = std::minmax_element(kind.values.begin(), kind.values.end());
+      if (*lo == *hi) {
+        skip("constant (every row " + short_number(*lo) + ")");
+        continue;
+      }
+      if (*lo > 0.0) {
+        double log_sum = 0.0;
+        for (const double v : kind.values) log_sum += std::log(v);
+        const double geo_mean = std::exp(log_sum / static_cast<double>(kind.values.size()));
+        out.candidates.push_back({name, EffectForm::PowerLaw, PowerLawFactor{name, geo_mean}, 1, is_derived});
+      } else {
+        out.skipped.push_back({name + " (power law)", "has values <= 0 (min " + short_number(*lo) + ")"});
+      }
+      double sum = 0.0;
+      for (const double v : kind.values) sum += v;
+      const double mean = sum / static_cast<double>(kind.values.size());
+      out.candidates.push_back({name, EffectForm::Exponential, ExponentialFactor{name, mean}, 1, is_derived});
+    } else {
+      if (kind.levels.size() < 2) {
+        skip("constant (every row '" + kind.levels.front() + "')");
+        continue;
+      }
+      if (kind.levels.size() == t.rows.size()) {
+        skip("one level per row (an identifier, not a covariate)");
+        continue;
+      }
+      out.candidates.push_back(
+          {name, EffectForm::Category, CategoryFactor{name, kind.levels}, kind.levels.size() - 1, is_derived});
+    }
+  }
+  if (out.candidates.empty()) {
+    std::string why;
+    for (const auto& s : out.skipped) why += (why.empty() ? "" : "; ") + s.column + ": " + s.reason;
+    throw dem::InputError(dem::location(data.source, 0) +
+                          ": no candidate columns: the base model uses name, aggregate, grading, density_kg_m3, "
+                          "fc_mpa and pb_strength_mpa, and " +
+                          (why.empty() ? std::string("the file has no other column (add a numeric or text column "
+                                                     "such as w_c_ratio, or frac_* grading columns)")
+                                       : "every other column was skipped (" + why + ")"));
+  }
+  return out;
+}
+
+}  // namespace estimator
