@@ -1,7 +1,8 @@
 add_executable(demcal
   main.cpp
   output.cpp
+  commands/simulate.cpp
   commands/estimator.cpp
   commands/discover.cpp
 )
-target_link_libraries(demcal PRIVATE dem::util dem::io dem::estimator dem::plot CLI11::CLI11 nlohmann_json::nlohmann_json demcal_warnings)
+target_link_libraries(demcal PRIVATE dem::util dem::core dem::io dem::estimator dem::plot CLI11::CLI11 nlohmann_json::nlohmann_json demcal_warnings)

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   demcal::cli::CommandContext ctx;
   // Command registrations (one per file in cli/commands/).
+  demcal::cli::add_simulate_command(app, ctx);
   demcal::cli::add_estimator_command(app, ctx);
   try {
     app.parse(argc, argv);

@@ -13,10 +13,12 @@ target_link_libraries(demcal_util PRIVATE demcal_warnings)
 add_library(demcal_io
   src/io/h5.cpp
   src/io/packing_io.cpp
+  src/io/uniaxial_h5.cpp
 )
 add_library(dem::io ALIAS demcal_io)
 target_include_directories(demcal_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${HDF5_INCLUDE_DIRS})
-target_link_libraries(demcal_io PUBLIC demcal_util ${HDF5_C_LIBRARIES} PRIVATE demcal_warnings)
+target_link_libraries(demcal_io PUBLIC demcal_util demcal_core ${HDF5_C_LIBRARIES} PRIVATE demcal_warnings)
+target_compile_definitions(demcal_io PRIVATE DEMCAL_VERSION="${PROJECT_VERSION}" DEMCAL_GIT_REV="${DEMCAL_GIT_REV}")
 target_compile_definitions(demcal_io PUBLIC ${HDF5_DEFINITIONS})
 
 # dem::core — the DEM physics: particles, contacts, parallel bonds, walls, genesis, virtual tests.
@@ -29,10 +31,11 @@ add_library(demcal_core
   src/grading.cpp
   src/genesis.cpp
   src/lab/uniaxial.cpp
+  src/config.cpp
 )
 add_library(dem::core ALIAS demcal_core)
 target_include_directories(demcal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE demcal_warnings)
+target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus demcal_warnings)
 
 # dem::plot — PNG charts for reports; the only target that links libpng.
 add_library(demcal_plot

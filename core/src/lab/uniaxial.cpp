@@ -149,6 +149,20 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   std::size_t peak_index = 0;
   double imbalance = 0.0;
   const std::uint64_t max_steps = static_cast<std::uint64_t>(opt.max_strain / (opt.strain_rate_per_s * s.dt_s)) + 1;
+  auto record = [&](std::uint64_t k, double strain, double stress, double ftop, double fbot) {
+    CurvePoint c;
+    c.strain = strain;
+    c.stress_pa = stress;
+    c.lateral_strain = lateral_strain(g, s.particles.position_m, packing.geometry.shape);
+    c.time_s = s.time_s;
+    c.top_force_n = ftop;
+    c.bottom_force_n = fbot;
+    c.step = k;
+    c.broken_tension = s.bonds.count(BondStatus::BrokenTension);
+    c.broken_shear = s.bonds.count(BondStatus::BrokenShear);
+    res.curve.push_back(c);
+  };
+  double last_strain = 0.0, last_stress = 0.0, last_top = 0.0, last_bottom = 0.0;
   while (res.ok) {
     if (!s.step()) {
       fail("loading");
@@ -159,25 +173,19 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
     const double strain = (h0 - h) / h0;
     const double ftop = s.walls[1].normal_force_n, fbot = s.walls[0].normal_force_n;
     const double stress = 0.5 * (ftop + fbot) / res.cross_section_m2;
+    last_strain = strain;
+    last_stress = stress;
+    last_top = ftop;
+    last_bottom = fbot;
     if (stress > peak) {
       peak = stress;
       imbalance = std::fabs(ftop - fbot) / std::max(1e-300, 0.5 * (ftop + fbot));
     }
     if (k % opt.sample_every_steps == 0 || k == 1) {
-      CurvePoint c;
-      c.strain = strain;
-      c.stress_pa = stress;
-      c.lateral_strain = lateral_strain(g, s.particles.position_m, packing.geometry.shape);
-      c.time_s = s.time_s;
-      c.top_force_n = ftop;
-      c.bottom_force_n = fbot;
-      c.step = k;
-      c.broken_tension = s.bonds.count(BondStatus::BrokenTension);
-      c.broken_shear = s.bonds.count(BondStatus::BrokenShear);
-      res.curve.push_back(c);
+      record(k, strain, stress, ftop, fbot);
       if (stress >= peak) peak_index = res.curve.size() - 1;
       if (opt.progress && k % 500 == 0)
-        opt.progress({strain, stress, peak, static_cast<std::size_t>(c.broken_tension + c.broken_shear), k});
+        opt.progress({strain, stress, peak, static_cast<std::size_t>(res.curve.back().broken_tension + res.curve.back().broken_shear), k});
     }
     const double initial_stress = res.curve.empty() ? 0.0 : res.curve.front().stress_pa;
     if (peak > 10.0 * std::max(initial_stress, 1.0) && stress < opt.stop_fraction * peak) {
@@ -187,6 +195,8 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
     if (k >= max_steps) break;
   }
   res.steps = s.steps - start;
+  if (res.ok && (res.curve.empty() || res.curve.back().step != res.steps))
+    record(res.steps, last_strain, last_stress, last_top, last_bottom);  // the point that stopped the test
   res.peak_stress_pa = peak;
   res.platen_imbalance_at_peak = imbalance;
   if (!res.curve.empty()) res.strain_at_peak = res.curve[peak_index].strain;

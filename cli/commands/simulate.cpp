@@ -1,0 +1,202 @@
+// SPDX-License-Identifier: MIT
+/// `demcal simulate`: genesis + uniaxial compression of one specimen of a bundled (or given) mix.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <set>
+
+#include "../commands.hpp"
+#include "../output.hpp"
+#include "dem/config.hpp"
+#include "dem/error.hpp"
+#include "dem/io/h5.hpp"
+#include "dem/io/uniaxial_h5.hpp"
+#include "dem/mix.hpp"
+#include "dem/units.hpp"
+
+namespace demcal::cli {
+namespace {
+
+struct SimulateFlags {
+  std::string config, mix, data, resolution, shape, h5;
+  double pb_strength_mpa = NAN, sdev_fraction = NAN, strain_rate = NAN, width_mm = NAN, height_mm = NAN;
+  double target_particles = NAN;
+  long long seed = -1;
+  int threads = 0;
+  bool json = false, quiet = false;
+  std::string command_line;
+  std::set<std::string> given;  ///< numeric flags present on the command line (NaN is a value, not "absent")
+  [[nodiscard]] bool has(const char* flag) const { return given.count(flag) > 0; }
+};
+
+double positive_flag(double v, const char* flag) {
+  if (!std::isfinite(v) || !(v > 0.0))
+    throw dem::InputError(std::string(flag) + ": " + std::to_string(v) + " must be a finite number > 0");
+  return v;
+}
+
+// Prints progress to stderr at most about once a second.
+class Progress {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet) {}
+  void line(const std::string& s) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(1000)) return;
+    last_ = now;
+    std::cerr << s << std::endl;
+  }
+
+ private:
+  bool quiet_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+int run_simulate(const SimulateFlags& f) {
+  dem::SimulationConfig cfg = f.config.empty() ? dem::default_simulation_config() : dem::load_simulation_config(f.config);
+  if (!f.mix.empty()) cfg.mix = f.mix;
+  if (!f.data.empty()) cfg.data = f.data;
+  if (!cfg.mix) throw dem::InputError("simulate: no mix given (--mix NAME or `mix = ...` in the config file)");
+  const auto table = dem::load_mix_table(cfg.data.value_or(dem::bundled_mix_table()));
+  const dem::Mix& mix = table.find(*cfg.mix);
+  if (f.has("--pb-strength-mpa")) cfg.pb_strength_pa = positive_flag(f.pb_strength_mpa, "--pb-strength-mpa") * dem::units::kMPa;
+  if (!cfg.pb_strength_pa) {
+    if (!mix.pb_strength_pa)
+      throw dem::InputError("simulate: mix \"" + mix.name + "\" has no pb_strength_mpa in " + table.source.string() +
+                            "; give --pb-strength-mpa");
+    cfg.pb_strength_pa = *mix.pb_strength_pa;
+  }
+  if (f.seed >= 0) cfg.seed = static_cast<std::uint64_t>(f.seed);
+  if (!f.resolution.empty()) {
+    const auto r = dem::parse_resolution(f.resolution);
+    if (!r) throw dem::InputError("--resolution: '" + f.resolution + "' is not coarse|normal|fine");
+    cfg.genesis.resolution = *r;
+  }
+  if (!f.shape.empty()) {
+    if (f.shape == "cube") cfg.genesis.geometry.shape = dem::Shape::Cube;
+    else if (f.shape == "cylinder") cfg.genesis.geometry.shape = dem::Shape::Cylinder;
+    else throw dem::InputError("--shape: '" + f.shape + "' is not cube|cylinder");
+  }
+  if (f.has("--width-mm")) cfg.genesis.geometry.width_m = positive_flag(f.width_mm, "--width-mm") * dem::units::kMillimetre;
+  if (f.has("--height-mm")) cfg.genesis.geometry.height_m = positive_flag(f.height_mm, "--height-mm") * dem::units::kMillimetre;
+  if (f.has("--target-particles")) cfg.genesis.target_particles = positive_flag(f.target_particles, "--target-particles");
+  if (f.has("--sdev-fraction")) {
+    if (!std::isfinite(f.sdev_fraction) || f.sdev_fraction < 0.0)
+      throw dem::InputError("--sdev-fraction: must be a finite number >= 0");
+    cfg.material.bond.tensile_sdev_fraction = cfg.material.bond.cohesion_sdev_fraction = f.sdev_fraction;
+  }
+  if (f.has("--strain-rate-per-s")) cfg.test.strain_rate_per_s = positive_flag(f.strain_rate, "--strain-rate-per-s");
+  if (f.threads < 0) throw dem::InputError("--threads: must be >= 0");
+  cfg.material = dem::with_bond_strength(cfg.material, *cfg.pb_strength_pa);
+  if (cfg.cohesion_ratio) cfg.material.bond.cohesion_pa = *cfg.cohesion_ratio * *cfg.pb_strength_pa;
+  cfg.material.require_valid();
+  if (!f.h5.empty()) dem::h5::AtomicPath probe(f.h5);  // fail early on an unwritable output
+
+  Progress progress(f.quiet);
+  cfg.genesis.seed = cfg.seed;
+  cfg.genesis.threads = f.threads;
+  cfg.genesis.contact = cfg.material.contact;
+  cfg.genesis.progress = [&](const std::string& stage, double frac) {
+    progress.line("[genesis] " + stage + " " + fixed(100.0 * frac, 0) + " %");
+  };
+  const dem::Packing packing = dem::generate_packing(mix.fractions, cfg.genesis);
+  cfg.test.bond_seed = cfg.seed;
+  cfg.test.threads = f.threads;
+  cfg.test.progress = [&](const dem::lab::UniaxialProgress& p) {
+    progress.line("[loading] strain " + fixed(100.0 * p.strain, 4) + " %  stress " + fixed(p.stress_pa / 1e6, 2) +
+                  " MPa  peak " + fixed(p.peak_stress_pa / 1e6, 2) + " MPa  broken bonds " + std::to_string(p.broken));
+  };
+  const dem::lab::UniaxialResult r = dem::lab::run_uniaxial(packing, mix.density_kg_m3, cfg.material, cfg.test);
+  if (!r.ok) throw dem::RunError(r.message);
+  if (!r.peak_found) std::cerr << "warning: " << r.message << '\n';
+  if (!f.h5.empty()) {
+    dem::io::UniaxialRecord rec{mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing,
+                                &cfg.material, &cfg.test, &r};
+    dem::io::write_uniaxial_h5(f.h5, rec);
+  }
+  const double total_s = r.wall_seconds + packing.wall_seconds;
+  if (f.json) {
+    nlohmann::json j{{"mix", mix.name},
+                     {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
+                     {"peak_stress_mpa", r.peak_stress_pa / 1e6},
+                     {"strain_at_peak", r.strain_at_peak},
+                     {"young_modulus_gpa", r.young_modulus_pa / 1e9},
+                     {"poisson_ratio", r.poisson_ratio},
+                     {"peak_found", r.peak_found},
+                     {"platen_imbalance_at_peak", r.platen_imbalance_at_peak},
+                     {"particles", r.particles},
+                     {"bonds", r.bonds},
+                     {"bonds_broken_tension", r.broken_tension},
+                     {"bonds_broken_shear", r.broken_shear},
+                     {"steps", r.steps},
+                     {"genesis_steps", packing.steps},
+                     {"dt_s", r.dt_s},
+                     {"resolution", std::string(dem::to_string(cfg.genesis.resolution))},
+                     {"porosity", packing.porosity},
+                     {"cutoff_mm", packing.cutoff_m * 1e3},
+                     {"size_scale", packing.size_scale},
+                     {"genesis_seconds", packing.wall_seconds},
+                     {"test_seconds", r.wall_seconds},
+                     {"wall_seconds", total_s},
+                     {"threads", r.threads},
+                     {"seed", cfg.seed}};
+    if (!f.h5.empty()) j["h5"] = f.h5;
+    print_json(j);
+    return 0;
+  }
+  TextTable t;
+  t.header = {"quantity", "value"};
+  t.rows = {{"mix", mix.name},
+            {"bond strength sigma_pb [MPa]", fixed(*cfg.pb_strength_pa / 1e6, 2)},
+            {"particles / bonds", std::to_string(r.particles) + " / " + std::to_string(r.bonds)},
+            {"porosity / cut-off [mm] / size scale", fixed(packing.porosity, 3) + " / " + fixed(packing.cutoff_m * 1e3, 2) +
+                                                         " / " + fixed(packing.size_scale, 3)},
+            {"peak stress = UCS [MPa]", fixed(r.peak_stress_pa / 1e6, 2)},
+            {"strain at peak [%]", fixed(100.0 * r.strain_at_peak, 4)},
+            {"Young's modulus [GPa]", fixed(r.young_modulus_pa / 1e9, 2)},
+            {"Poisson's ratio [-]", fixed(r.poisson_ratio, 3)},
+            {"bonds broken tension / shear", std::to_string(r.broken_tension) + " / " + std::to_string(r.broken_shear)},
+            {"platen force imbalance at peak [%]", fixed(100.0 * r.platen_imbalance_at_peak, 2) +
+                                                       (r.platen_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
+            {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
+                                                   std::to_string(r.dt_s)},
+            {"wall time [s] (threads)", fixed(total_s, 2) + " (" + std::to_string(r.threads) + ")"}};
+  std::cout << t.render();
+  if (!f.h5.empty()) std::cout << "results: " << f.h5 << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app, CommandContext& ctx) {
+  auto flags = std::make_shared<SimulateFlags>();
+  CLI::App* sub = app.add_subcommand("simulate", "Genesis + uniaxial compression of one specimen");
+  sub->add_option("--config", flags->config, "TOML configuration file (full control; flags override it)");
+  sub->add_option("--mix", flags->mix, "mix name from the table, e.g. \"Gravel A\"");
+  sub->add_option("--data", flags->data, "mix table CSV (default: datasets/no_fines_concrete.csv)");
+  sub->add_option("--pb-strength-mpa", flags->pb_strength_mpa, "mean parallel-bond tensile strength [MPa]");
+  sub->add_option("--sdev-fraction", flags->sdev_fraction, "bond strength standard deviation / mean (seed 001)");
+  sub->add_option("--seed", flags->seed, "random seed of packing and bond strengths (default 1)");
+  sub->add_option("--resolution", flags->resolution, "coarse (~2k) | normal (~20k) | fine (~100k particles, 150 mm cube)");
+  sub->add_option("--target-particles", flags->target_particles, "particle count (overrides --resolution)");
+  sub->add_option("--shape", flags->shape, "cube | cylinder");
+  sub->add_option("--width-mm", flags->width_mm, "cube edge or cylinder diameter [mm] (default 150)");
+  sub->add_option("--height-mm", flags->height_mm, "specimen height [mm] (default 150)");
+  sub->add_option("--strain-rate-per-s", flags->strain_rate, "platen strain rate [1/s] (default 0.5)");
+  sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)");
+  sub->add_option("--h5", flags->h5, "write results to this HDF5 file");
+  sub->add_flag("--json", flags->json, "print one JSON object on stdout");
+  sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
+  sub->callback([flags, sub, &ctx, &app] {
+    for (const char* name : {"--pb-strength-mpa", "--width-mm", "--height-mm", "--target-particles", "--sdev-fraction",
+                             "--strain-rate-per-s"})
+      if (sub->get_option(name)->count() > 0) flags->given.insert(name);
+    flags->command_line = "demcal simulate";
+    for (const auto& s : app.remaining()) flags->command_line += " " + s;
+    ctx.exit_code = run_simulate(*flags);
+  });
+}
+
+}  // namespace demcal::cli

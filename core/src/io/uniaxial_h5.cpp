@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: MIT
+#include "dem/io/uniaxial_h5.hpp"
+
+#include <chrono>
+#include <ctime>
+
+#include "dem/io/h5.hpp"
+
+namespace dem::io {
+namespace {
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+void write_material(hid_t g, const MaterialParams& m) {
+  using h5::write_attr;
+  write_attr(g, "contact_effective_modulus_pa", m.contact.effective_modulus_pa);
+  write_attr(g, "contact_stiffness_ratio", m.contact.stiffness_ratio);
+  write_attr(g, "contact_friction", m.contact.friction);
+  write_attr(g, "bond_radius_multiplier", m.bond.radius_multiplier);
+  write_attr(g, "bond_effective_modulus_pa", m.bond.effective_modulus_pa);
+  write_attr(g, "bond_stiffness_ratio", m.bond.stiffness_ratio);
+  write_attr(g, "bond_moment_factor", m.bond.moment_factor);
+  write_attr(g, "bond_tensile_strength_pa", m.bond.tensile_strength_pa);
+  write_attr(g, "bond_tensile_sdev_fraction", m.bond.tensile_sdev_fraction);
+  write_attr(g, "bond_cohesion_pa", m.bond.cohesion_pa);
+  write_attr(g, "bond_cohesion_sdev_fraction", m.bond.cohesion_sdev_fraction);
+  write_attr(g, "bond_friction_angle_rad", m.bond.friction_angle_rad);
+  write_attr(g, "wall_modulus_pa", m.wall.modulus_pa);
+  write_attr(g, "wall_friction", m.wall.friction);
+  write_attr(g, "local_damping", m.local_damping);
+}
+
+void write_vec3(hid_t g, const std::string& name, const std::vector<Vec3>& v, const char* units) {
+  std::vector<double> flat;
+  flat.reserve(3 * v.size());
+  for (const auto& x : v) {
+    flat.push_back(x.x);
+    flat.push_back(x.y);
+    flat.push_back(x.z);
+  }
+  h5::write_matrix(g, name, flat, v.size(), 3, units);
+}
+
+}  // namespace
+
+void write_uniaxial_h5(const std::filesystem::path& path, const UniaxialRecord& rec) {
+  const auto& r = *rec.result;
+  h5::AtomicPath out(path);
+  {
+    h5::Handle f = h5::create_file(out.tmp());
+    h5::write_attr(f.id(), "schema", kUniaxialSchema);
+    h5::write_attr(f.id(), "demcal_version", DEMCAL_VERSION);
+    h5::write_attr(f.id(), "git_revision", DEMCAL_GIT_REV);
+    h5::write_attr(f.id(), "created_utc", utc_now());
+    h5::write_attr(f.id(), "command_line", rec.command_line);
+    h5::write_attr(f.id(), "mix", rec.mix);
+    h5::write_attr(f.id(), "seed", static_cast<std::int64_t>(rec.seed));
+    h5::write_attr(f.id(), "bulk_density_kg_m3", rec.bulk_density_kg_m3);
+
+    h5::Handle par = h5::create_group(f.id(), "parameters");
+    write_material(par.id(), *rec.material);
+    h5::write_attr(par.id(), "strain_rate_per_s", rec.options->strain_rate_per_s);
+    h5::write_attr(par.id(), "stop_fraction", rec.options->stop_fraction);
+    h5::write_attr(par.id(), "max_strain", rec.options->max_strain);
+    h5::write_attr(par.id(), "time_step_safety", rec.options->time_step_safety);
+
+    const Packing& p = *rec.packing;
+    const GenesisOptions& go = *rec.genesis;
+    h5::Handle gen = h5::create_group(f.id(), "genesis");
+    h5::write_attr(gen.id(), "shape", std::string(to_string(p.geometry.shape)));
+    h5::write_attr(gen.id(), "width_m", p.geometry.width_m);
+    h5::write_attr(gen.id(), "height_m", p.geometry.height_m);
+    h5::write_attr(gen.id(), "resolution", std::string(to_string(go.resolution)));
+    h5::write_attr(gen.id(), "particles", static_cast<std::int64_t>(p.radius_m.size()));
+    h5::write_attr(gen.id(), "cutoff_m", p.cutoff_m);
+    h5::write_attr(gen.id(), "size_scale", p.size_scale);
+    h5::write_attr(gen.id(), "lumped_mass_percent", p.lumped_mass_percent);
+    h5::write_attr(gen.id(), "porosity", p.porosity);
+    h5::write_attr(gen.id(), "target_porosity", go.target_porosity);
+    h5::write_attr(gen.id(), "isotropic_stress_pa", p.isotropic_stress_pa);
+    h5::write_attr(gen.id(), "bond_gap_m", p.bond_gap_m);
+    h5::write_attr(gen.id(), "floaters_removed", static_cast<std::int64_t>(p.floaters_removed));
+    h5::write_attr(gen.id(), "steps", static_cast<std::int64_t>(p.steps));
+    h5::write_attr(gen.id(), "wall_seconds", p.wall_seconds);
+    h5::write_attr(gen.id(), "packing_key", p.key);
+
+    h5::Handle sum = h5::create_group(f.id(), "summary");
+    h5::write_attr(sum.id(), "ok", static_cast<std::int64_t>(r.ok));
+    h5::write_attr(sum.id(), "peak_found", static_cast<std::int64_t>(r.peak_found));
+    h5::write_attr(sum.id(), "message", r.message);
+    h5::write_attr(sum.id(), "peak_stress_pa", r.peak_stress_pa);
+    h5::write_attr(sum.id(), "strain_at_peak", r.strain_at_peak);
+    h5::write_attr(sum.id(), "young_modulus_pa", r.young_modulus_pa);
+    h5::write_attr(sum.id(), "poisson_ratio", r.poisson_ratio);
+    h5::write_attr(sum.id(), "platen_imbalance_at_peak", r.platen_imbalance_at_peak);
+    h5::write_attr(sum.id(), "particle_density_kg_m3", r.particle_density_kg_m3);
+    h5::write_attr(sum.id(), "cross_section_m2", r.cross_section_m2);
+    h5::write_attr(sum.id(), "height_m", r.height_m);
+    h5::write_attr(sum.id(), "particles", static_cast<std::int64_t>(r.particles));
+    h5::write_attr(sum.id(), "bonds", static_cast<std::int64_t>(r.bonds));
+    h5::write_attr(sum.id(), "bonds_broken_tension", static_cast<std::int64_t>(r.broken_tension));
+    h5::write_attr(sum.id(), "bonds_broken_shear", static_cast<std::int64_t>(r.broken_shear));
+    h5::write_attr(sum.id(), "steps", static_cast<std::int64_t>(r.steps));
+    h5::write_attr(sum.id(), "dt_s", r.dt_s);
+    h5::write_attr(sum.id(), "wall_seconds", r.wall_seconds);
+    h5::write_attr(sum.id(), "threads", static_cast<std::int64_t>(r.threads));
+
+    h5::Handle cur = h5::create_group(f.id(), "curve");
+    const std::size_t n = r.curve.size();
+    std::vector<double> strain(n), stress(n), lat(n), t(n), top(n), bot(n);
+    std::vector<std::int64_t> step(n), bt(n), bs(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& c = r.curve[i];
+      strain[i] = c.strain;
+      stress[i] = c.stress_pa;
+      lat[i] = c.lateral_strain;
+      t[i] = c.time_s;
+      top[i] = c.top_force_n;
+      bot[i] = c.bottom_force_n;
+      step[i] = static_cast<std::int64_t>(c.step);
+      bt[i] = static_cast<std::int64_t>(c.broken_tension);
+      bs[i] = static_cast<std::int64_t>(c.broken_shear);
+    }
+    h5::write_vector(cur.id(), "strain", strain, "1");
+    h5::write_vector(cur.id(), "stress_pa", stress, "Pa");
+    h5::write_vector(cur.id(), "lateral_strain", lat, "1");
+    h5::write_vector(cur.id(), "time_s", t, "s");
+    h5::write_vector(cur.id(), "top_force_n", top, "N");
+    h5::write_vector(cur.id(), "bottom_force_n", bot, "N");
+    h5::write_vector(cur.id(), "step", step, "1");
+    h5::write_vector(cur.id(), "broken_tension", bt, "1");
+    h5::write_vector(cur.id(), "broken_shear", bs, "1");
+
+    h5::Handle br = h5::create_group(f.id(), "breaks");
+    const std::size_t nb = r.breaks.size();
+    std::vector<double> bt_s(nb);
+    std::vector<Vec3> bpos(nb);
+    std::vector<std::int64_t> mode(nb), bond(nb);
+    for (std::size_t i = 0; i < nb; ++i) {
+      bt_s[i] = r.breaks[i].time_s;
+      bpos[i] = r.breaks[i].position_m;
+      mode[i] = static_cast<std::int64_t>(r.breaks[i].mode);
+      bond[i] = r.breaks[i].bond;
+    }
+    h5::write_vector(br.id(), "time_s", bt_s, "s");
+    write_vec3(br.id(), "position_m", bpos, "m");
+    h5::write_vector(br.id(), "mode", mode, "1 = tension, 2 = shear");
+    h5::write_vector(br.id(), "bond", bond, "index into /bonds");
+
+    h5::Handle pg = h5::create_group(f.id(), "particles");
+    write_vec3(pg.id(), "position_m", r.final_position_m, "m");
+    write_vec3(pg.id(), "velocity_mps", r.final_velocity_mps, "m/s");
+    h5::write_vector(pg.id(), "radius_m", r.radius_m, "m");
+
+    h5::Handle bg = h5::create_group(f.id(), "bonds");
+    std::vector<double> ends;
+    ends.reserve(2 * r.bond_ends.size());
+    std::vector<std::int64_t> ends_i, status;
+    for (const auto& e : r.bond_ends) {
+      ends_i.push_back(e[0]);
+      ends_i.push_back(e[1]);
+    }
+    for (auto s : r.bond_status) status.push_back(static_cast<std::int64_t>(s));
+    h5::write_vector(bg.id(), "ends", ends_i, "particle index pairs, flattened (n x 2)");
+    h5::write_vector(bg.id(), "status", status, "0 = intact, 1 = broken in tension, 2 = broken in shear");
+  }
+  out.commit();
+}
+
+}  // namespace dem::io
