@@ -279,6 +279,15 @@ void print_discover(const est::DiscoverReport& r, const std::vector<std::string>
                         testable ? coef : "-", status});
     }
     os << t.render();
+    std::size_t testable = 0, distinct = 0;
+    for (const auto& sc : s.scores)
+      if (sc.status == est::CandidateStatus::Testable) {
+        ++testable;
+        if (!sc.same_fit_as) ++distinct;
+      }
+    if (testable > 1 && distinct < testable)
+      os << "The " << testable << " testable candidates give " << distinct << " distinct fit(s) on these rows: once the "
+         << "model's columns are removed, the others are the same direction.\n";
     if (!r.derived_columns.empty()) os << "* derived grading descriptor. ";
     os << "q: parameters; R2 on model: share of the covariate the model's columns already explain; "
           "p perm: family-wise (all candidates); = #k: the same fit as candidate #k.\n";
@@ -430,6 +439,7 @@ json scenario_json(const est::ScenarioResult& s) {
           {"detection_rate", jnum(s.detection_rate())},
           {"wrong_column_rate", s.wrong_column_rate()},
           {"right_form_rate", jnum(s.right_form_rate())},
+          {"wrong_columns", s.wrong_columns},
           {"coefficient_ratio_mean", jnum(s.coefficient_ratio_mean())},
           {"coefficient_abs_rel_error_mean", jnum(s.coefficient_abs_rel_error_mean())},
           {"ci95_coverage", jnum(s.ci95_coverage())},
@@ -470,7 +480,14 @@ int run_study(const StudyArgs& a) {
                       pct(s.before_loo_mean, 2) + " -> " + pct(s.after_loo_mean, 2)});
   }
   std::cout << t.render();
-  for (const auto& s : r.scenarios) std::cout << "- " << s.name << ": " << s.description << '\n';
+  for (const auto& s : r.scenarios) {
+    std::cout << "- " << s.name << ": " << s.description;
+    if (!s.wrong_columns.empty()) {
+      std::cout << "; wrong columns added:";
+      for (const auto& [column, count] : s.wrong_columns) std::cout << ' ' << column << " " << count << 'x';
+    }
+    std::cout << '\n';
+  }
   std::cout << "elapsed " << fixed(r.elapsed_s, 1) << " s\n";
   return 0;
 }

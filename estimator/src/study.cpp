@@ -16,6 +16,9 @@ namespace estimator {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// The weak-effect scenario: a factor that moves sigma_pb by 2-8 % over the covariate's range,
+/// comparable to the 1-3 % noise.
+constexpr double kWeakRatioMin = 1.02, kWeakRatioMax = 1.08;
 
 double share(std::size_t part, std::size_t whole) {
   return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : kNaN;
@@ -25,6 +28,7 @@ struct ScenarioSpec {
   std::string name;
   bool table2 = false;
   std::optional<EffectForm> form;  // unset: null
+  bool weak = false;               // factor max/min 1.02-1.08 instead of ratio_min-ratio_max
 };
 
 ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
@@ -37,9 +41,11 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
   std::ostringstream d;
   d << (spec.table2 ? "the seven Table 2 mixes" : std::to_string(o.min_rows) + "-" + std::to_string(o.max_rows) + " rows")
     << ", noise " << 100 * o.noise_min << "-" << 100 * o.noise_max << " %, ";
+  const double ratio_min = spec.weak ? kWeakRatioMin : o.ratio_min;
+  const double ratio_max = spec.weak ? kWeakRatioMax : o.ratio_max;
   if (spec.form)
     d << "hidden " << to_string(*spec.form) << " on one of w_c_ratio, age_days, specimen_mm, cement_kg_m3 (factor max/min "
-      << o.ratio_min << "-" << o.ratio_max << ")";
+      << ratio_min << "-" << ratio_max << ")";
   else
     d << "no hidden effect";
   res.description = d.str();
@@ -54,7 +60,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
     so.noise = rng.uniform(o.noise_min, o.noise_max);
     if (spec.form) {
       const auto& cov = kSyntheticCovariates[static_cast<std::size_t>(rng.next() % kSyntheticCovariates.size())];
-      const double ratio = rng.uniform(o.ratio_min, o.ratio_max);
+      const double ratio = rng.uniform(ratio_min, ratio_max);
       const double sign = rng.uniform() < 0.5 ? -1.0 : 1.0;
       so.hidden = HiddenEffect{std::string(cov.name), *spec.form, sign * coefficient_for_ratio(cov, *spec.form, ratio)};
     }
@@ -87,6 +93,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
         }
       } else {
         wrong = true;
+        ++res.wrong_columns[e.candidate.column];
       }
     }
     if (found) ++res.detected;
@@ -135,6 +142,7 @@ StudyReport run_study(const StudyOptions& o) {
   const std::vector<ScenarioSpec> specs = {
       {"power_law", false, EffectForm::PowerLaw},
       {"exponential", false, EffectForm::Exponential},
+      {"power_law_weak", false, EffectForm::PowerLaw, true},
       {"null", false, std::nullopt},
       {"power_law_table2", true, EffectForm::PowerLaw},
       {"null_table2", true, std::nullopt},

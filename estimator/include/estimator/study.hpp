@@ -10,11 +10,13 @@
 ///   power_law / exponential: 12-30 rows, the hidden factor on one of kSyntheticCovariates chosen at
 ///     random, |k| such that the factor's max/min over the covariate's range is 1.10-1.40 (random
 ///     sign), noise sigma 1-3 %;
+///   power_law_weak: the same with max/min 1.02-1.08, about the size of the noise;
 ///   null: the same designs without a hidden factor;
 ///   null_table2 / power_law_table2: the seven Table 2 mixes (7 rows, one effect at most).
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,7 @@ struct ScenarioResult {
   std::size_t significant = 0;
   std::size_t detected = 0;      ///< the hidden column is among the effects added
   std::size_t wrong_column = 0;  ///< an effect on another column was added
+  std::map<std::string, std::size_t> wrong_columns;  ///< how often each wrong column was added
   std::size_t right_form = 0;    ///< detected with the hidden form
   std::vector<RecoveredCoefficient> recovered;  ///< detected with the right form
   double before_mean = 0.0, after_mean = 0.0;          ///< mean over draws of the in-sample mean |error|
