@@ -63,6 +63,7 @@ struct DiscoverArgs {
   std::size_t permutations = 999;
   std::uint64_t seed = 1;
   std::vector<std::string> columns;
+  std::vector<std::string> exclude;
   bool no_derived = false;
   std::string plot_dir;
 };
@@ -381,6 +382,7 @@ int run_discover(const DiscoverArgs& a) {
   o.permutations = a.permutations;
   o.seed = a.seed;
   o.columns = a.columns;
+  o.exclude = a.exclude;
   o.derived_descriptors = !a.no_derived;
   const est::DiscoverReport report = est::discover(data, o);
   const auto plots = a.plot_dir.empty() ? std::vector<std::string>{} : write_plots(report, a.plot_dir);
@@ -509,6 +511,7 @@ void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx) {
       ->check(CLI::Range(19, 1000000));
   cmd->add_option("--seed", d->seed, "seed of the Monte Carlo permutations");
   cmd->add_option("--columns", d->columns, "only these candidate columns (comma separated)")->delimiter(',');
+  cmd->add_option("--exclude", d->exclude, "columns not to search (comma separated)")->delimiter(',');
   cmd->add_flag("--no-derived", d->no_derived, "do not derive fines_pct, d50_mm, dmax_mm from frac_* columns");
   cmd->add_option("--plot-dir", d->plot_dir, "write residual_vs_<column>.png here");
   cmd->callback([d, &ctx] { ctx.exit_code = run_discover(*d); });

@@ -107,7 +107,7 @@ std::string Candidate::label() const {
 }
 
 CandidateList list_candidates(const Dataset& data, std::span<const std::string> columns,
-                              std::span<const std::string> derived) {
+                              std::span<const std::string> derived, std::span<const std::string> exclude) {
   const dem::CsvTable& t = data.table;
   const bool explicit_list = !columns.empty();
   std::vector<std::string> names;
@@ -128,7 +128,14 @@ CandidateList list_candidates(const Dataset& data, std::span<const std::string> 
   }
 
   CandidateList out;
+  for (const auto& x : exclude)
+    if (!t.column(x))
+      throw dem::InputError(dem::location(data.source, t.header_line, x) + ": --exclude names no column of the data");
   for (const auto& name : names) {
+    if (std::find(exclude.begin(), exclude.end(), name) != exclude.end()) {
+      out.skipped.push_back({name, "excluded"});
+      continue;
+    }
     const std::size_t col = *t.column(name);
     const bool is_derived = std::find(derived.begin(), derived.end(), name) != derived.end();
     const ColumnKind kind = classify(data, col);

@@ -147,7 +147,7 @@ DiscoverReport discover(const Dataset& input, const DiscoverOptions& options) {
     rep.data = input;
   }
   const Dataset& data = rep.data;
-  rep.candidates = list_candidates(data, options.columns, rep.derived_columns);
+  rep.candidates = list_candidates(data, options.columns, rep.derived_columns, options.exclude);
   const auto& cands = rep.candidates.candidates;
 
   // Base fit: relative residuals; parameters the data cannot separate held at the paper's start.

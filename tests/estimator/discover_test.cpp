@@ -285,6 +285,17 @@ TEST(Discover, OneLevelPerRowAndNonPositiveColumnsAreSkippedWithAReason) {
   bool reason = false;
   for (const auto& s : list.skipped) reason = reason || (s.column == "distractor_n (power law)");
   EXPECT_TRUE(reason);
+
+  const std::vector<std::string> exclude = {"water_kg_m3", "cement_type"};
+  const auto fewer = est::list_candidates(data, {}, {}, exclude);
+  for (const auto& c : fewer.candidates) {
+    EXPECT_NE(c.column, "water_kg_m3");
+    EXPECT_NE(c.column, "cement_type");
+  }
+  EXPECT_EQ(fewer.candidates.size() + 3, list.candidates.size());  // two water forms, one category
+  const std::vector<std::string> unknown = {"slump_mm"};
+  EXPECT_NE(error_of([&] { (void)est::list_candidates(data, {}, {}, unknown); }).find("--exclude names no column"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -95,11 +95,13 @@ struct CandidateList {
 /// law (all values > 0) and an exponential (numeric columns), or a category factor (text columns).
 /// Skipped, with the reason: constant columns, non-positive ones for the power law, text columns
 /// with one level per row. `columns` (non-empty) restricts the search to those names; then a
-/// missing, base-model or constant column is an InputError. `derived` marks derived columns.
+/// missing, base-model or constant column is an InputError. `exclude` drops columns from the search
+/// (listed as skipped; a name that is not a column is an InputError). `derived` marks derived columns.
 /// InputError (file:line: field) for a column that mixes numbers and text or has an empty value,
 /// and when no candidate is left ("no candidate columns", listing why each column was skipped).
 [[nodiscard]] CandidateList list_candidates(const Dataset& data, std::span<const std::string> columns = {},
-                                            std::span<const std::string> derived = {});
+                                            std::span<const std::string> derived = {},
+                                            std::span<const std::string> exclude = {});
 
 enum class CandidateStatus {
   Testable,
@@ -185,6 +187,7 @@ struct DiscoverOptions {
   std::size_t exact_permutation_limit = 40320;  ///< enumerate all n! orderings up to this (n <= 8)
   std::uint64_t seed = 1;
   std::vector<std::string> columns;        ///< restrict the candidates (empty: all)
+  std::vector<std::string> exclude;        ///< columns not to search (e.g. a calibration's seed or error column)
   bool derived_descriptors = true;         ///< add fines_pct, d50_mm, dmax_mm from frac_* columns
   /// true: the reported LOO errors come from Ceres refits (leave_one_out); false: from the closed
   /// form e_i / (1 - h_ii), which is exact for this model (faster, for studies).
