@@ -13,6 +13,7 @@ void Bonds::clear() {
   ends.clear();
   rest_distance_m.clear();
   strength.clear();
+  constants.clear();
   state.clear();
   status.clear();
   events.clear();

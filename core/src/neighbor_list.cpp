@@ -8,7 +8,7 @@
 
 namespace dem {
 
-std::vector<Pair> find_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, double skin) {
+std::vector<Pair> find_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, double skin, int threads) {
   const std::size_t n = x.size();
   std::vector<Pair> out;
   if (n < 2) return out;
@@ -42,7 +42,7 @@ std::vector<Pair> find_pairs(const std::vector<Vec3>& x, const std::vector<doubl
   }
   // Per particle i: every j > i within the cutoff, from the 27 surrounding cells, sorted by j.
   std::vector<std::vector<std::uint32_t>> partner(n);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads > 0 ? threads : 1) if (threads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     const std::int64_t c = cell_of[i];
     const std::int64_t cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);

@@ -50,6 +50,7 @@ std::size_t System::install_bonds(double gap_tolerance_m, std::uint64_t seed) {
     const double sc = truncated_normal(rng, material.bond.tensile_strength_pa, material.bond.tensile_sdev_fraction);
     const double c = truncated_normal(rng, material.bond.cohesion_pa, material.bond.cohesion_sdev_fraction);
     bonds.strength.push_back({sc, c});
+    bonds.constants.push_back(bond::bond_constants(material.bond, p.radius_m[pr[0]], p.radius_m[pr[1]]));
     bonds.state.emplace_back();
     bonds.status.push_back(BondStatus::Intact);
   }
@@ -78,12 +79,10 @@ double System::critical_time_step(double safety, int assumed_coordination) const
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (bonds.status[b] != BondStatus::Intact) continue;
     const auto [i, j] = bonds.ends[b];
-    const auto s = bond::bond_section(material.bond, p.radius_m[i], p.radius_m[j]);
-    const double knb = bond::bond_normal_stiffness_per_area(material.bond, p.radius_m[i], p.radius_m[j]);
-    const double ksb = knb / material.bond.stiffness_ratio;
+    const auto& c = bonds.constants[b];
     for (std::uint32_t a : {i, j}) {
-      kt[a] += (knb + ksb) * s.area_m2;
-      kr[a] += knb * s.inertia_m4 + ksb * s.polar_m4 + ksb * s.area_m2 * p.radius_m[a] * p.radius_m[a];
+      kt[a] += c.kn_area + c.ks_area;
+      kr[a] += c.kn_inertia + c.ks_polar + c.ks_area * p.radius_m[a] * p.radius_m[a];
       ++links[a];
     }
   }
@@ -120,7 +119,7 @@ void System::rebuild_neighbors() {
   for (std::size_t b = 0; b < bonds.size(); ++b)
     if (bonds.status[b] == BondStatus::Intact) intact.push_back(bonds.ends[b]);
   std::sort(intact.begin(), intact.end());
-  std::vector<Pair> fresh = merge_pairs(find_pairs(p.position_m, p.radius_m, skin_m), intact);
+  std::vector<Pair> fresh = merge_pairs(find_pairs(p.position_m, p.radius_m, skin_m, threads_used()), intact);
 
   // Carry the shear history of pairs that stay in the list (both lists are sorted).
   std::vector<Vec3> shear(fresh.size());
@@ -216,8 +215,11 @@ void System::compute_interactions() {
   const ContactParams& cp = material.contact;
   const ParallelBondParams& bp = material.bond;
   const int nthreads = threads_used();
-  std::vector<std::vector<BreakEvent>> broken(static_cast<std::size_t>(nthreads));
-#pragma omp parallel for schedule(static) num_threads(nthreads)
+  const double tan_phi = std::tan(bp.friction_angle_rad);
+  auto& broken = broken_scratch_;
+  broken.resize(static_cast<std::size_t>(nthreads));
+  for (auto& v : broken) v.clear();
+#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1)
   for (std::size_t k = 0; k < m; ++k) {
     const std::uint32_t i = pair_[k][0], j = pair_[k][1];
     const double ri = p.radius_m[i], rj = p.radius_m[j];
@@ -243,10 +245,9 @@ void System::compute_interactions() {
     }
     if (bonded) {
       const auto bi = static_cast<std::size_t>(b);
-      const bond::BondSection s = bond::bond_section(bp, ri, rj);
-      const double knb = bond::bond_normal_stiffness_per_area(bp, ri, rj);
       bond::BondState& st = bonds.state[bi];
-      const BondStatus status = bond::update_bond(bp, s, knb, bonds.rest_distance_m[bi], bonds.strength[bi], g, st);
+      const BondStatus status = bond::update_bond(bp.moment_factor, bonds.constants[bi], bonds.rest_distance_m[bi],
+                                                  bonds.strength[bi], g, st, tan_phi);
       if (status != BondStatus::Intact) {
         bonds.status[bi] = status;
         const Vec3 where = p.position_m[i] + g.normal * g.lever_i_m;
@@ -326,7 +327,7 @@ bool System::integrate() {
   const double keep = 1.0 - background_damping_per_step;
   double vmax2 = 0.0, disp2 = 0.0;
   const int nthreads = threads_used();
-#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2, disp2)
+#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2, disp2) if (nthreads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = wall_force_[i] + gravity_mps2 * p.mass_kg[i];
     Vec3 t = wall_torque_[i];
@@ -445,14 +446,12 @@ Energies System::energies() const {
     if (bonds.status[b] != BondStatus::Intact) continue;
     const auto [i, j] = bonds.ends[b];
     const double ri = p.radius_m[i], rj = p.radius_m[j];
-    const auto s = bond::bond_section(material.bond, ri, rj);
-    const double kn = bond::bond_normal_stiffness_per_area(material.bond, ri, rj);
-    const double ks = kn / material.bond.stiffness_ratio;
+    const auto& c = bonds.constants[b];
     const auto& st = bonds.state[b];
-    e.bond_strain_j += 0.5 * st.normal_force_n * st.normal_force_n / (kn * s.area_m2) +
-                       0.5 * norm2(st.shear_force_n) / (ks * s.area_m2) +
-                       0.5 * st.twist_moment_nm * st.twist_moment_nm / (ks * s.polar_m4) +
-                       0.5 * norm2(st.bend_moment_nm) / (kn * s.inertia_m4);
+    e.bond_strain_j += 0.5 * st.normal_force_n * st.normal_force_n / c.kn_area +
+                       0.5 * norm2(st.shear_force_n) / c.ks_area +
+                       0.5 * st.twist_moment_nm * st.twist_moment_nm / c.ks_polar +
+                       0.5 * norm2(st.bend_moment_nm) / c.kn_inertia;
   }
   for (const Wall& w : walls) {
     for (std::size_t i = 0; i < p.size(); ++i) {

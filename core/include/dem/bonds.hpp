@@ -24,6 +24,7 @@ struct Bonds {
   std::vector<std::array<std::uint32_t, 2>> ends;
   std::vector<double> rest_distance_m;
   std::vector<bond::BondStrength> strength;
+  std::vector<bond::BondConstants> constants;  ///< stiffness and section, fixed at installation
   std::vector<bond::BondState> state;
   std::vector<BondStatus> status;
   std::vector<BreakEvent> events;  ///< in order of time, then bond index

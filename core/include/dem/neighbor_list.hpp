@@ -14,7 +14,7 @@ namespace dem {
 using Pair = std::array<std::uint32_t, 2>;
 
 [[nodiscard]] std::vector<Pair> find_pairs(const std::vector<Vec3>& position_m, const std::vector<double>& radius_m,
-                                           double skin_m);
+                                           double skin_m, int threads = 1);
 
 /// Sorted union of two sorted, duplicate-free pair lists.
 [[nodiscard]] std::vector<Pair> merge_pairs(const std::vector<Pair>& a, const std::vector<Pair>& b);

@@ -97,6 +97,7 @@ class System {
   std::vector<Vec3> position_at_rebuild_;
   std::vector<Vec3> wall_point_at_rebuild_;
   std::vector<double> wall_radius_at_rebuild_;
+  std::vector<std::vector<BreakEvent>> broken_scratch_;  // per-thread break events of one step
   double max_disp2_since_rebuild_ = 0.0;
   bool neighbors_valid_ = false;
   double min_radius_ = 0.0;

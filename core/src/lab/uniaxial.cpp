@@ -83,6 +83,25 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 
 }  // namespace
 
+System make_bonded_specimen(const Packing& packing, double bulk_density, const MaterialParams& material,
+                            std::uint64_t bond_seed, int threads) {
+  System s;
+  s.threads = threads;
+  s.material = material;
+  const double rho = particle_density_for(packing, bulk_density);
+  s.particles.reserve(packing.radius_m.size());
+  for (std::size_t i = 0; i < packing.radius_m.size(); ++i) s.particles.add(packing.position_m[i], packing.radius_m[i], rho);
+  // Platens: the genesis vessel's end walls; the lateral walls are removed (seed 002).
+  Wall bottom, top;
+  bottom.point_m = {0, 0, packing.box_min_m.z};
+  bottom.normal = {0, 0, 1};
+  top.point_m = {0, 0, packing.box_max_m.z};
+  top.normal = {0, 0, -1};
+  s.walls = {bottom, top};
+  s.install_bonds(packing.bond_gap_m, bond_seed);
+  return s;
+}
+
 UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const MaterialParams& material,
                             const UniaxialOptions& opt) {
   material.require_valid();
@@ -92,25 +111,13 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   const auto t0 = std::chrono::steady_clock::now();
   UniaxialResult res;
 
-  System s;
-  s.threads = opt.threads;
-  s.material = material;
-  res.particle_density_kg_m3 = particle_density_for(packing, bulk_density);
-  s.particles.reserve(packing.radius_m.size());
-  for (std::size_t i = 0; i < packing.radius_m.size(); ++i)
-    s.particles.add(packing.position_m[i], packing.radius_m[i], res.particle_density_kg_m3);
-  // Platens: the genesis vessel's end walls; the lateral walls are removed (seed 002).
-  Wall bottom, top;
-  bottom.point_m = {0, 0, packing.box_min_m.z};
-  bottom.normal = {0, 0, 1};
-  top.point_m = {0, 0, packing.box_max_m.z};
-  top.normal = {0, 0, -1};
-  s.walls = {bottom, top};
+  System s = make_bonded_specimen(packing, bulk_density, material, opt.bond_seed, opt.threads);
+  res.particle_density_kg_m3 = s.particles.mass_kg.empty() ? 0.0 : particle_density_for(packing, bulk_density);
   res.height_m = packing.box_max_m.z - packing.box_min_m.z;
   res.cross_section_m2 = packing.geometry.shape == Shape::Cube
                              ? (packing.box_max_m.x - packing.box_min_m.x) * (packing.box_max_m.y - packing.box_min_m.y)
                              : units::kPi * packing.box_max_m.x * packing.box_max_m.x;
-  res.bonds = s.install_bonds(packing.bond_gap_m, opt.bond_seed);
+  res.bonds = s.bonds.size();
   res.particles = s.particles.size();
   res.mean_coordination = 2.0 * static_cast<double>(res.bonds) / static_cast<double>(res.particles);
   s.dt_s = s.critical_time_step(opt.time_step_safety, 1);

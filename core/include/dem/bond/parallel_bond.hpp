@@ -29,6 +29,23 @@ inline double bond_normal_stiffness_per_area(const ParallelBondParams& p, double
   return p.effective_modulus_pa / (ri + rj);
 }
 
+/// Per-bond constants, computed once when the bond is installed (stiffness x section properties).
+struct BondConstants {
+  double kn_area, ks_area;        ///< kn_bar A, ks_bar A        [N/m]
+  double kn_inertia, ks_polar;    ///< kn_bar I, ks_bar J        [N m/rad]
+  double inv_area;                ///< 1 / A                     [1/m^2]
+  double radius_over_inertia;     ///< Rb / I                    [1/m^3]
+  double radius_over_polar;       ///< Rb / J                    [1/m^3]
+};
+
+inline BondConstants bond_constants(const ParallelBondParams& p, double ri, double rj) {
+  const BondSection s = bond_section(p, ri, rj);
+  const double kn = bond_normal_stiffness_per_area(p, ri, rj);
+  const double ks = kn / p.stiffness_ratio;
+  return {kn * s.area_m2, ks * s.area_m2, kn * s.inertia_m4, ks * s.polar_m4, 1.0 / s.area_m2,
+          s.radius_m / s.inertia_m4, s.radius_m / s.polar_m4};
+}
+
 /// State carried by a bond, all acting on end i (end j gets the opposite force and moments).
 struct BondState {
   double normal_force_n = 0.0;  ///< tension positive, total form: kn_bar A (d - d0)
@@ -47,34 +64,32 @@ struct BondStress {
   double sigma_pa, tau_pa, sigma_n_pa;
 };
 
-inline BondStress bond_stress(const ParallelBondParams& p, const BondSection& s, const BondState& b) {
-  const double sn = b.normal_force_n / s.area_m2;
-  return {sn + p.moment_factor * norm(b.bend_moment_nm) * s.radius_m / s.inertia_m4,
-          norm(b.shear_force_n) / s.area_m2 + p.moment_factor * std::fabs(b.twist_moment_nm) * s.radius_m / s.polar_m4,
-          sn};
+inline BondStress bond_stress(double beta, const BondConstants& c, const BondState& b) {
+  const double sn = b.normal_force_n * c.inv_area;
+  return {sn + beta * norm(b.bend_moment_nm) * c.radius_over_inertia,
+          norm(b.shear_force_n) * c.inv_area + beta * std::fabs(b.twist_moment_nm) * c.radius_over_polar, sn};
 }
 
 /// Advances a bond by one step and checks its strength. Returns Intact, or the mode it broke in
 /// (tension: sigma >= sigma_c; shear: tau >= c - sigma_n tan(phi)); a broken bond's state is zeroed.
-/// Increments: dFs = -ks_bar A dUs, dMt = -ks_bar J dtheta_t, dMb = -kn_bar I dtheta_b (signs for the
-/// force/moment on end i, which the relative motion of j drags along).
-inline BondStatus update_bond(const ParallelBondParams& p, const BondSection& s, double kn_bar, double rest_distance_m,
-                              const BondStrength& strength, const contact::PairGeometry& g, BondState& b) {
-  const double ks_bar = kn_bar / p.stiffness_ratio;
+/// Increments: dFs = ks_bar A dUs, dMt = ks_bar J dtheta_t, dMb = kn_bar I dtheta_b, signed for the
+/// force/moment on end i, which the relative motion of j drags along.
+inline BondStatus update_bond(double beta, const BondConstants& c, double rest_distance_m, const BondStrength& strength,
+                              const contact::PairGeometry& g, BondState& b, double tan_friction_angle) {
   const double dt = g.dt_s;
-  b.normal_force_n = kn_bar * s.area_m2 * (g.distance_m - rest_distance_m);
+  b.normal_force_n = c.kn_area * (g.distance_m - rest_distance_m);
   contact::rotate_into_plane(b.shear_force_n, g);
-  b.shear_force_n += g.tangential_velocity_mps * (ks_bar * s.area_m2 * dt);
+  b.shear_force_n += g.tangential_velocity_mps * (c.ks_area * dt);
   const double twist = dot(g.relative_spin_radps, g.normal);
   const Vec3 bend = g.relative_spin_radps - g.normal * twist;
-  b.twist_moment_nm += ks_bar * s.polar_m4 * twist * dt;
+  b.twist_moment_nm += c.ks_polar * twist * dt;
   contact::rotate_into_plane(b.bend_moment_nm, g);
-  b.bend_moment_nm += bend * (kn_bar * s.inertia_m4 * dt);
-  const BondStress st = bond_stress(p, s, b);
+  b.bend_moment_nm += bend * (c.kn_inertia * dt);
+  const BondStress st = bond_stress(beta, c, b);
   BondStatus status = BondStatus::Intact;
   if (st.sigma_pa >= strength.tensile_pa) {
     status = BondStatus::BrokenTension;
-  } else if (st.tau_pa >= strength.cohesion_pa - st.sigma_n_pa * std::tan(p.friction_angle_rad)) {
+  } else if (st.tau_pa >= strength.cohesion_pa - st.sigma_n_pa * tan_friction_angle) {
     status = BondStatus::BrokenShear;
   }
   if (status != BondStatus::Intact) b = BondState{};

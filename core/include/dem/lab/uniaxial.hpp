@@ -11,6 +11,7 @@
 #include "dem/bonds.hpp"
 #include "dem/genesis.hpp"
 #include "dem/material.hpp"
+#include "dem/system.hpp"
 #include "dem/vec3.hpp"
 
 namespace dem::lab {
@@ -69,6 +70,11 @@ struct UniaxialResult {
   std::vector<std::array<std::uint32_t, 2>> bond_ends;
   std::vector<BondStatus> bond_status;
 };
+
+/// The specimen of a lab test: particles of the packing (density from the bulk density), the
+/// genesis vessel's end walls as platens (lateral walls removed), parallel bonds installed.
+[[nodiscard]] dem::System make_bonded_specimen(const Packing& packing, double bulk_density_kg_m3,
+                                          const MaterialParams& material, std::uint64_t bond_seed, int threads);
 
 /// Runs the test on a packing; bulk density sets the particle density (mass = rho_bulk * V).
 /// A numerical failure is returned as ok == false with a message naming the likely cause.

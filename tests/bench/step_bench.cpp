@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+// Google Benchmark of the DEM step on a bonded 150 mm cube (Gravel A grading, seed 1): reports
+// ns per interaction-step (interactions = intact bonds + overlapping contacts, as YADE counts them)
+// and ns per particle-step, for 1 and 2 threads. Run: build/tests/bench_step [--benchmark_filter=...]
+// Particle count: DEMCAL_BENCH_PARTICLES (default 2000).
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <map>
+#include <memory>
+
+#include "dem/genesis.hpp"
+#include "dem/lab/uniaxial.hpp"
+#include "dem/mix.hpp"
+
+namespace {
+
+struct Fixture {
+  dem::Packing packing;
+  double density = 0.0;
+};
+
+const Fixture& fixture() {
+  static std::unique_ptr<Fixture> f;
+  if (!f) {
+    f = std::make_unique<Fixture>();
+    const auto table = dem::load_mix_table(dem::bundled_mix_table());
+    const auto& mix = table.find("Gravel A");
+    dem::GenesisOptions o;
+    const char* n = std::getenv("DEMCAL_BENCH_PARTICLES");
+    o.target_particles = n ? std::atof(n) : 2000.0;
+    o.threads = 2;
+    f->packing = dem::generate_packing(mix.fractions, o);
+    f->density = mix.density_kg_m3;
+  }
+  return *f;
+}
+
+void BM_BondedSpecimenStep(benchmark::State& state) {
+  const Fixture& fx = fixture();
+  dem::MaterialParams m = dem::with_bond_strength({}, 24.5e6);
+  dem::System s = dem::lab::make_bonded_specimen(fx.packing, fx.density, m, 1, static_cast<int>(state.range(0)));
+  s.dt_s = s.critical_time_step(0.5, 1);
+  const double v = 0.5 * 0.5 * 0.15;  // platens closing at 0.5 /s, as in the UCS test
+  s.walls[0].velocity_mps = {0, 0, v};
+  s.walls[1].velocity_mps = {0, 0, -v};
+  s.run(50);  // neighbour list built, caches warm
+  for (auto _ : state) {
+    if (!s.step()) state.SkipWithError(s.health().message.c_str());
+  }
+  const double interactions = static_cast<double>(s.active_interaction_count());
+  const double particles = static_cast<double>(s.particles.size());
+  state.counters["particles"] = particles;
+  state.counters["interactions"] = interactions;
+  state.counters["threads"] = static_cast<double>(s.threads_used());
+  state.counters["ns_per_interaction_step"] =
+      benchmark::Counter(interactions, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_particle_step"] =
+      benchmark::Counter(particles, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_BondedSpecimenStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime()->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
