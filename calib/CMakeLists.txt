@@ -7,10 +7,11 @@ add_library(demcal_calib
   src/nlopt_driver.cpp
   src/calibrate.cpp
   src/history.cpp
+  src/savings.cpp
 )
 add_library(dem::calib ALIAS demcal_calib)
 target_include_directories(demcal_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(demcal_calib
   PUBLIC dem::core dem::io dem::estimator
-  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json demcal_warnings)
+  PRIVATE dem::plot NLopt::nlopt nlohmann_json::nlohmann_json demcal_warnings)
 target_compile_definitions(demcal_calib PRIVATE DEMCAL_GIT_REV="${DEMCAL_GIT_REV}")

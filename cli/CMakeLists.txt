@@ -4,5 +4,7 @@ add_executable(demcal
   commands/simulate.cpp
   commands/estimator.cpp
   commands/discover.cpp
+  commands/calibrate.cpp
+  commands/savings.cpp
 )
-target_link_libraries(demcal PRIVATE dem::util dem::core dem::io dem::estimator dem::plot CLI11::CLI11 nlohmann_json::nlohmann_json demcal_warnings)
+target_link_libraries(demcal PRIVATE dem::util dem::core dem::io dem::estimator dem::plot dem::calib CLI11::CLI11 nlohmann_json::nlohmann_json demcal_warnings)

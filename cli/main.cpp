@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   // Command registrations (one per file in cli/commands/).
   demcal::cli::add_simulate_command(app, ctx);
   demcal::cli::add_estimator_command(app, ctx);
+  demcal::cli::add_calibrate_command(app, ctx);
+  demcal::cli::add_savings_command(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -295,6 +295,7 @@ CalibrationResult calibrate(const CalibrationOptions& o, Executor& executor) {
   };
 
   const double x0 = std::log(res.start_pb_strength_pa);
+  res.start_pb_strength_pa = std::exp(x0);  // the bond strength the first evaluation actually uses
   SearchProblem problem;
   problem.x0 = x0;
   problem.lower = std::min(std::log(o.target_pa / o.bounds_factor), x0 - std::log(2.0));

@@ -47,17 +47,17 @@ double squared_error(unsigned, const double* y, double*, void* v) {
 
 }  // namespace
 
-std::string run_nlopt(Method method, const SearchProblem& p, double r0, const Residual& r,
+std::string run_nlopt(Method method, const SearchProblem& p, double base, double step, const Residual& r,
                       const std::function<bool()>& done) {
-  const double s = -r0;  // proportional model: y = 1 is the ratio update sigma0 * target / simulated
-  const double ya = (p.lower - p.x0) / s, yb = (p.upper - p.x0) / s;
+  const double s = step;  // x = base + s y: y = 1 is the step the caller's model predicts
+  const double ya = (p.lower - base) / s, yb = (p.upper - base) / s;
   nlopt::opt opt(method == Method::Cobyla ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, 1);
   opt.set_lower_bounds(std::min(ya, yb));
   opt.set_upper_bounds(std::max(ya, yb));
   opt.set_initial_step(1.0);
   opt.set_xtol_abs(1e-3 * p.tolerance / std::fabs(s));  // far finer than the tolerance needs
   opt.set_maxeval(static_cast<int>(4 * p.max_evaluations + 8));  // calls, memoised ones included
-  Data d{&opt, &r, &done, p.x0, s, nullptr};
+  Data d{&opt, &r, &done, base, s, nullptr};
   if (method == Method::Cobyla) {
     opt.set_min_objective(weakest_bond, &d);
     opt.add_inequality_constraint(target_reached, &d, 0.0);

@@ -128,7 +128,23 @@ SearchOutcome search(Method method, const SearchProblem& p, const Residual& resi
     if (method == Method::Secant) {
       run_secant(t, r0);
     } else {
-      t.out.message = detail::run_nlopt(method, p, r0, [&t](double x) { return t(x); }, [&t] { return t.done(); });
+      // Proportional model first: the ratio update x1 = x0 - r0. If it misses, NLopt takes over from
+      // x1 with its initial step the secant step through (x0, r0) and (x1, r1), so its trust region
+      // starts at the scale the remaining error calls for.
+      const double x1 = std::clamp(p.x0 - r0, p.lower, p.upper);
+      const double r1 = t(x1);
+      if (!t.done()) {
+        double base = x1, step = 0.0;
+        if (std::isnan(r1)) {
+          base = p.x0;
+          step = x1 - p.x0;
+        } else {
+          double slope = (r1 - r0) / (x1 - p.x0);
+          if (!(std::isfinite(slope) && slope > 0.0)) slope = 1.0;
+          step = -r1 / slope;
+        }
+        t.out.message = detail::run_nlopt(method, p, base, step, [&t](double x) { return t(x); }, [&t] { return t.done(); });
+      }
     }
   }
   if (t.converged) {

@@ -114,8 +114,8 @@ TEST(Search, WarmStartsConvergeInAtMostThreeEvaluations) {
     for (const double r0 : {0.03, 0.1}) {
       const Counts c = count(m, r0);
       EXPECT_TRUE(c.all_converged) << calib::to_string(m);
-      EXPECT_LE(c.max, m == Method::Bobyqa ? 4u : 3u) << calib::to_string(m) << " r0 " << r0;
-      EXPECT_LE(c.mean, m == Method::Bobyqa ? 2.5 : 2.3) << calib::to_string(m) << " r0 " << r0;
+      EXPECT_LE(c.max, 3u) << calib::to_string(m) << " r0 " << r0;
+      EXPECT_LE(c.mean, 2.3) << calib::to_string(m) << " r0 " << r0;
     }
 }
 
@@ -128,7 +128,7 @@ TEST(Search, ColdStartsConvergeAndCostMoreThanWarmOnes) {
   }
 }
 
-TEST(Search, CobylaAndTheSecantNeedFewerEvaluationsThanBobyqaFromFar) {
+TEST(Search, BobyqaNeedsAtLeastAsManyEvaluationsAsCobylaAndTheSecantFromFar) {
   const double r0 = std::log(3.0);
   const Counts cobyla = count(Method::Cobyla, r0), bobyqa = count(Method::Bobyqa, r0),
                secant = count(Method::Secant, r0);
@@ -140,8 +140,9 @@ TEST(Search, CobylaAndTheSecantNeedFewerEvaluationsThanBobyqaFromFar) {
     }
     std::printf("\n");
   }
-  EXPECT_LT(cobyla.mean, bobyqa.mean);
-  EXPECT_LE(secant.mean, cobyla.mean);
+  EXPECT_LE(cobyla.mean, bobyqa.mean);
+  EXPECT_LE(cobyla.mean, secant.mean + 0.2);
+  EXPECT_LE(cobyla.max, 5u);
 }
 
 TEST(Search, FailedEvaluationsAreDataNotExceptions) {

@@ -4,28 +4,34 @@
 /// callables (testable without NLopt or the DEM).
 ///
 /// Why this shape. In a bonded-particle model the peak stress is close to proportional to the bond
-/// strength (all forces scale with the strengths when the response is quasi-static), so
-/// r(x) = ln(simulated / target) is close to x - x*: a line of slope ~1. The proportional model
-/// therefore predicts the root from one evaluation, x1 = x0 - r0 (sigma1 = sigma0 * target /
-/// simulated). Every method below takes that ratio update as its second point:
-///   - Cobyla (default, NLopt LN_COBYLA): "the weakest bonds that reach the target strength",
-///     minimise x subject to r(x) >= 0, on the preconditioned variable y = (x - x0) / (-r0) with
-///     initial step 1 (so its second point is the ratio update). COBYLA works from linear models of
-///     the constraint built on n + 1 = 2 points: in one dimension, a secant on r(x) inside a trust
-///     region, which is the proportional model with a safeguard. Bounded and derivative-free.
-///   - Bobyqa (NLopt LN_BOBYQA): minimise r(x)^2 in the same variable. Its quadratic model needs
-///     2n + 1 = 3 points, so when the ratio update misses it spends one more evaluation on the far
-///     side of the start.
+/// strength (all forces scale with the strengths when the response is quasi-static; our DEM gives
+/// d ln(peak) / d ln(sigma_pb) = 1.0-1.03), so r(x) = ln(simulated / target) is close to x - x*:
+/// a line of slope ~1. The proportional model therefore predicts the root from one evaluation:
+/// x1 = x0 - r0, i.e. sigma1 = sigma0 * target / simulated (the ratio update).
+///   - Cobyla (default): the start, then the ratio update; if that misses, NLopt LN_COBYLA takes
+///     over from x1 for "the weakest bonds that reach the target strength": minimise x subject to
+///     r(x) >= 0. Its variable is preconditioned, x = x1 + s y, with s the secant step through the
+///     two evaluations, and initial step 1 (so its first new point is the secant prediction and
+///     its trust region starts at the scale of the remaining error). COBYLA works from linear
+///     models of the constraint on n + 1 = 2 points: in one dimension a secant inside a trust
+///     region, i.e. the proportional model with a safeguard; bounded and derivative-free.
+///     (Started at x0 with the ratio update as its initial step instead, COBYLA spends about one
+///     evaluation more from far starts: its trust region is then far larger than the remaining step
+///     and it takes geometry-improving steps first.)
+///   - Bobyqa: the same, with NLopt LN_BOBYQA minimising r(x)^2. Its quadratic model needs
+///     2n + 1 = 3 points, so when the secant prediction misses it spends one evaluation on the far
+///     side of x1.
 ///   - Secant: a safeguarded secant (regula falsi once the root is bracketed) without NLopt, as a
 ///     reference for what the linear model alone costs.
-/// Measured on the stand-in (tests/calib/search_test.cpp, README "Calibration"): from a start within
-/// 10 % all three need 1-3 evaluations; from a factor-3 start COBYLA and the secant need ~3-5 and
-/// BOBYQA ~4-7.
+/// Measured on known laws (tests/calib/search_test.cpp; README "Calibration"): a start within 10 %
+/// needs 1-3 evaluations with every method; a start a factor 3 off ~3 (Cobyla, secant) to ~3.3
+/// (Bobyqa) on average.
 ///
 /// Stopping rule, for every method: |simulated / target - 1| <= tolerance at an evaluated point.
 /// A failed evaluation (residual NaN) is never an exception: COBYLA sees it as infeasible (target
 /// not shown to be reached, pushes to stronger bonds), BOBYQA as the penalty kFailurePenalty, the
-/// secant steps back halfway to the last usable point.
+/// secant steps back halfway to the last usable point. A failed ratio update hands NLopt x0 with
+/// the ratio step instead of the secant.
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -77,11 +83,11 @@ struct SearchOutcome {
 [[nodiscard]] SearchOutcome search(Method method, const SearchProblem& problem, const Residual& residual);
 
 namespace detail {
-/// The NLopt adapter (nlopt_driver.cpp): the preconditioned problem after the start evaluation
-/// x0 -> r0 (usable, not within tolerance); `r` is memoised by the caller, `done` says when to
-/// stop. Returns how NLopt ended when it ended on its own ("" when stopped by `done`).
-[[nodiscard]] std::string run_nlopt(Method method, const SearchProblem& problem, double r0, const Residual& r,
-                                    const std::function<bool()>& done);
+/// The NLopt adapter (nlopt_driver.cpp): Cobyla or Bobyqa on x = base + step * y from y = 0 with
+/// initial step 1; `r` is memoised by the caller, `done` says when to stop. Returns how NLopt
+/// ended when it ended on its own ("" when stopped by `done`).
+[[nodiscard]] std::string run_nlopt(Method method, const SearchProblem& problem, double base, double step,
+                                    const Residual& r, const std::function<bool()>& done);
 }  // namespace detail
 
 }  // namespace calib

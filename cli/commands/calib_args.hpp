@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Flags shared by `demcal calibrate` and `demcal savings`: how one evaluation is run (seeds,
+/// resolution, specimen, backend, cache, threads) and how the search is done (tolerance, method,
+/// budget, estimator parameters). Parsing only; the library does the work.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <string>
+#include <thread>
+
+#include "calib/calibrate.hpp"
+#include "dem/error.hpp"
+#include "dem/units.hpp"
+#include "estimator/params_io.hpp"
+
+namespace demcal::cli {
+
+struct CalibArgs {
+  std::size_t seeds = 5;
+  double tol = 0.02;
+  std::string resolution = "coarse";
+  double particles = 0.0;   ///< 0: the resolution's count
+  double size_mm = 150.0;   ///< cube edge
+  std::string backend = "dem";
+  std::string method = "cobyla";
+  std::size_t max_evals = 20;
+  std::string estimator_params;
+  std::string cache_dir;
+  int threads = 0;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--seeds", seeds, "random packings per evaluation (seed 000: 5)")->check(CLI::Range(1, 1000));
+    cmd->add_option("--tol", tol, "relative tolerance on the mean peak stress (default 0.02)");
+    cmd->add_option("--resolution", resolution, "coarse|normal|fine: 2,000 / 20,000 / 100,000 particles per 150 mm cube")
+        ->check(CLI::IsMember({"coarse", "normal", "fine"}));
+    cmd->add_option("--particles", particles, "particle count per packing (overrides --resolution; tiny runs)");
+    cmd->add_option("--size-mm", size_mm, "cube edge in mm (default 150, as the lab cubes)");
+    cmd->add_option("--backend", backend, "dem (default) or standin (a cheap known strength law, for demonstrations)")
+        ->check(CLI::IsMember({"dem", "standin"}));
+    cmd->add_option("--method", method, "cobyla (NLopt, default), bobyqa (NLopt) or secant")
+        ->check(CLI::IsMember({"cobyla", "bobyqa", "secant"}));
+    cmd->add_option("--max-evals", max_evals, "evaluation budget per calibration (default 20)")->check(CLI::Range(1, 1000));
+    cmd->add_option("--estimator-params", estimator_params,
+                    "estimator parameters (JSON from `demcal estimator fit --save` or `demcal savings`); default: "
+                    "seed 000 Table 3");
+    cmd->add_option("--cache-dir", cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
+    cmd->add_option("--threads", threads, "UCS runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
+  }
+
+  /// Options with everything but the mix, target, start and history set. InputError on bad values.
+  [[nodiscard]] calib::CalibrationOptions options() const {
+    calib::CalibrationOptions o;
+    if (!(std::isfinite(tol) && tol > 0.0 && tol < 0.5)) throw dem::InputError("--tol " + std::to_string(tol) + ": must be in (0, 0.5)");
+    if (!(std::isfinite(size_mm) && size_mm > 0.0)) throw dem::InputError("--size-mm must be > 0");
+    if (particles != 0.0 && !(std::isfinite(particles) && particles >= 2.0)) throw dem::InputError("--particles must be >= 2");
+    o.spec.seeds = seeds;
+    o.spec.genesis.resolution = *dem::parse_resolution(resolution);
+    o.spec.genesis.geometry.width_m = o.spec.genesis.geometry.height_m = size_mm * dem::units::kMillimetre;
+    if (particles > 0.0) o.spec.genesis.target_particles = particles;
+    o.spec.backend = *calib::parse_backend(backend);
+    o.tolerance = tol;
+    o.method = *calib::parse_method(method);
+    o.max_evaluations = max_evals;
+    if (!estimator_params.empty()) {
+      const auto saved = estimator::load_params(estimator_params);
+      o.estimator_params = saved.params;
+      o.estimator_source = estimator_params;
+    }
+    return o;
+  }
+
+  [[nodiscard]] int workers() const {
+    return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  }
+};
+
+/// "[label] evaluation 2: sigma_pb 32.400 MPa -> 40.800 MPa (+0.49 %, target ...), 5/5 runs ok, ..."
+/// (defined in calibrate.cpp).
+[[nodiscard]] std::string evaluation_line(const std::string& label, const calib::CalibrationProgress& p);
+
+}  // namespace demcal::cli

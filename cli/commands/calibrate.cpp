@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: MIT
+/// `demcal calibrate`: one mix's bond strength, resumable; progress per evaluation on stderr.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "../commands.hpp"
+#include "../output.hpp"
+#include "calib/calibrate.hpp"
+#include "calib/executor.hpp"
+#include "calib_args.hpp"
+#include "dem/io/packing_io.hpp"
+#include "dem/mix.hpp"
+#include "dem/random.hpp"
+
+namespace demcal::cli {
+namespace {
+
+using dem::units::kMPa;
+using nlohmann::json;
+
+struct CalibrateArgs {
+  std::string mix, csv, start = "estimator", h5;
+  double target_mpa = std::nan("");
+  std::uint64_t cold_seed = 1;
+  bool restart = false, json = false;
+  CalibArgs common;
+};
+
+json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string signed_pct(double fraction) {
+  if (!std::isfinite(fraction)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%+.2f %%", 100.0 * fraction);
+  return buf;
+}
+
+}  // namespace
+
+/// One progress line per evaluation (shared with `savings`).
+std::string evaluation_line(const std::string& label, const calib::CalibrationProgress& p) {
+  const auto& r = *p.record;
+  std::size_t cached = 0;
+  for (bool c : r.packing_from_cache) cached += c ? 1 : 0;
+  std::string line = "[" + label + "] evaluation " + std::to_string(p.evaluation) + ": sigma_pb " +
+                     fixed(r.sigma_pb_pa / kMPa, 3) + " MPa -> " +
+                     (r.usable() ? fixed(r.mean_peak_pa / kMPa, 3) + " MPa" : std::string("no usable run")) + " (" +
+                     signed_pct(r.rel_error) + ", target " + fixed(p.target_pa / kMPa, 2) + " MPa +- " +
+                     fixed(100.0 * p.tolerance, 1) + " %), " + std::to_string(r.ok_runs()) + "/" +
+                     std::to_string(r.run_ok.size()) + " runs ok, ";
+  line += r.replayed ? std::string("from the history file")
+                     : fixed(r.wall_seconds, 1) + " s, packings " + std::to_string(cached) + " cached / " +
+                           std::to_string(r.run_ok.size() - cached) + " generated";
+  if (calib::within_tolerance(std::log1p(r.rel_error), p.tolerance)) line += "  within tolerance";
+  return line;
+}
+
+namespace {
+
+int run_calibrate(const CalibrateArgs& a) {
+  const dem::MixTable table = dem::load_mix_table(a.csv.empty() ? dem::bundled_mix_table() : std::filesystem::path(a.csv));
+  const dem::Mix& mix = table.find(a.mix);
+  calib::CalibrationOptions o = a.common.options();
+  o.spec.mix = mix;
+  if (!std::isnan(a.target_mpa) && !(std::isfinite(a.target_mpa) && a.target_mpa > 0.0))
+    throw dem::InputError("--target-mpa " + std::to_string(a.target_mpa) + ": must be > 0");
+  o.target_pa = std::isnan(a.target_mpa) ? mix.fc_pa : a.target_mpa * kMPa;
+  o.start = calib::parse_start(a.start);
+  o.start.cold_seed = a.cold_seed;
+  o.restart = a.restart;
+  if (o.spec.backend == calib::Backend::StandIn)
+    o.spec.standin = calib::standin_for_mix(mix, estimator::predict_pb_pa(o.estimator_params, {mix.aggregate, mix.grading,
+                                                                                                mix.density_kg_m3, o.target_pa}));
+  if (const auto problems = o.validate(); !problems.empty()) {
+    std::string m;
+    for (const auto& p : problems) m += (m.empty() ? "" : "; ") + p;
+    throw dem::InputError(m);
+  }
+  // Default history: named by the mix and a hash of the inputs, so the same command resumes and a
+  // different one starts its own file.
+  if (a.h5.empty()) {
+    char hash[9];
+    std::snprintf(hash, sizeof(hash), "%08llx",
+                  static_cast<unsigned long long>(dem::stream_id(calib::inputs_json(o)) & 0xffffffffULL));
+    o.history = "calibration_" + dem::io::slug(mix.name) + "_" + hash + ".h5";
+  } else {
+    o.history = a.h5;
+  }
+  const auto out_dir = o.history.has_parent_path() ? o.history.parent_path() : std::filesystem::path(".");
+  o.spec.cache_dir = a.common.cache_dir.empty() ? out_dir / ".demcal_cache" : std::filesystem::path(a.common.cache_dir);
+
+  std::mutex err_mutex;
+  o.on_evaluation = [&](const calib::CalibrationProgress& p) {
+    std::lock_guard lock(err_mutex);
+    std::cerr << evaluation_line(mix.name, p) << std::endl;
+  };
+  o.on_run = [&](std::size_t k, const calib::UcsOutcome& r) {
+    std::lock_guard lock(err_mutex);
+    std::cerr << "  run " << k + 1 << "/" << o.spec.seeds << ": "
+              << (r.ok ? "peak " + fixed(r.peak_stress_pa / kMPa, 3) + " MPa" : "failed: " + r.message) << " ("
+              << fixed(r.wall_seconds, 1) << " s, packing "
+              << (r.packing_from_cache ? "from cache" : "generated in " + fixed(r.genesis_seconds, 1) + " s") << ")"
+              << std::endl;
+  };
+  std::cerr << "calibrating " << mix.name << ": target " << fixed(o.target_pa / kMPa, 2) << " MPa, start "
+            << calib::to_string(o.start) << " (" << fixed(calib::start_sigma_pa(o) / kMPa, 3) << " MPa), "
+            << o.spec.seeds << " packings per evaluation, " << calib::to_string(o.method) << "; history "
+            << o.history.string() << std::endl;
+
+  calib::LocalExecutor executor(a.common.workers());
+  const calib::CalibrationResult r = calib::calibrate(o, executor);
+
+  if (a.json) {
+    json evals = json::array();
+    for (const auto& e : r.history)
+      evals.push_back({{"sigma_pb_mpa", e.sigma_pb_pa / kMPa}, {"simulated_mpa", jnum(e.mean_peak_pa / kMPa)},
+                       {"rel_error", jnum(e.rel_error)}, {"ok_runs", e.ok_runs()}, {"wall_seconds", e.wall_seconds},
+                       {"replayed", e.replayed}});
+    print_json({{"mix", r.mix},
+                {"target_mpa", r.target_pa / kMPa},
+                {"tolerance", r.tolerance},
+                {"pb_strength_mpa", r.pb_strength_pa / kMPa},
+                {"simulated_mpa", jnum(r.simulated_pa / kMPa)},
+                {"rel_error", jnum(r.rel_error)},
+                {"converged", r.converged},
+                {"status", std::string(calib::to_string(r.status))},
+                {"message", r.message},
+                {"evaluations", r.evaluations},
+                {"ucs_runs", r.ucs_runs},
+                {"failed_runs", r.failed_runs},
+                {"new_evaluations", r.new_evaluations},
+                {"replayed_evaluations", r.replayed_evaluations},
+                {"seeds", r.seeds},
+                {"method", std::string(calib::to_string(r.method))},
+                {"start", calib::to_string(r.start)},
+                {"start_pb_strength_mpa", r.start_pb_strength_pa / kMPa},
+                {"resolution", a.common.particles > 0 ? std::to_string(static_cast<long long>(a.common.particles)) + " particles"
+                                                      : a.common.resolution},
+                {"backend", a.common.backend},
+                {"wall_seconds", r.wall_seconds},
+                {"dem_wall_seconds", r.dem_wall_seconds},
+                {"packings_generated", r.packings_generated},
+                {"genesis_seconds", r.genesis_seconds},
+                {"repack_seconds_saved", r.repack_seconds_saved},
+                {"history", r.history_path.string()},
+                {"cache_dir", o.spec.cache_dir.string()},
+                {"history_evaluations", evals}});
+  } else {
+    std::cout << r.mix << ": sigma_pb = " << fixed(r.pb_strength_pa / kMPa, 3) << " MPa gives "
+              << (std::isfinite(r.simulated_pa) ? fixed(r.simulated_pa / kMPa, 3) + " MPa" : std::string("no usable run"))
+              << " against the target " << fixed(r.target_pa / kMPa, 2) << " MPa (" << signed_pct(r.rel_error) << ")\n"
+              << (r.converged ? "converged" : "NOT converged: " + r.message) << " after " << r.evaluations
+              << " evaluations (" << r.ucs_runs << " UCS runs; " << r.new_evaluations << " run now, "
+              << r.replayed_evaluations << " from the history), start " << calib::to_string(r.start) << " = "
+              << fixed(r.start_pb_strength_pa / kMPa, 3) << " MPa\n"
+              << "wall time " << fixed(r.wall_seconds, 1) << " s; packings generated " << r.packings_generated << " ("
+              << fixed(r.genesis_seconds, 1) << " s), re-packing at every run would have added "
+              << fixed(r.repack_seconds_saved, 1) << " s\n"
+              << "history: " << r.history_path.string() << '\n';
+  }
+  return r.converged ? 0 : 3;
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app, CommandContext& ctx) {
+  auto a = std::make_shared<CalibrateArgs>();
+  auto* cmd = app.add_subcommand("calibrate", "Calibrate one mix's mean parallel-bond strength against its strength");
+  cmd->add_option("--mix", a->mix, "mix name, e.g. \"Crushed A\"")->required();
+  cmd->add_option("--csv", a->csv, "mix table (default: bundled datasets/no_fines_concrete.csv)");
+  cmd->add_option("--target-mpa", a->target_mpa, "target mean compressive strength (default: the mix's fc)");
+  cmd->add_option("--start", a->start, "estimator (default), cold (a random pick) or a bond strength in MPa");
+  cmd->add_option("--cold-seed", a->cold_seed, "which random pick for --start cold (default 1)");
+  cmd->add_option("--h5", a->h5, "history file (default: calibration_<mix>_<hash of the inputs>.h5)");
+  cmd->add_flag("--restart", a->restart, "discard a history file recorded with other inputs");
+  cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
+  a->common.add_to(cmd);
+  cmd->callback([a, &ctx] { ctx.exit_code = run_calibrate(*a); });
+}
+
+}  // namespace demcal::cli

@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+/// `demcal savings`: every mix warm and cold, the report (Markdown, CSV, PNG) and Table 2 as our
+/// DEM sees it.
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "../commands.hpp"
+#include "../output.hpp"
+#include "calib/savings.hpp"
+#include "calib_args.hpp"
+#include "dem/io/h5.hpp"
+#include "dem/mix.hpp"
+
+namespace demcal::cli {
+namespace {
+
+using dem::units::kMPa;
+using nlohmann::json;
+
+struct SavingsArgs {
+  std::string csv, out = "demcal_savings";
+  std::vector<std::string> mixes;
+  std::size_t cold_starts = 5, parallel = 0;
+  bool no_refit = false, json = false;
+  CalibArgs common;
+};
+
+json phase_json(const calib::PhaseStats& s) {
+  return {{"calibrations", s.calibrations}, {"converged", s.converged}, {"evaluations_mean", s.mean_evaluations()},
+          {"evaluations_max", s.max_evaluations}, {"ucs_runs", s.ucs_runs}, {"wall_seconds", s.wall_seconds}};
+}
+
+int run_savings(const SavingsArgs& a) {
+  const dem::MixTable table = dem::load_mix_table(a.csv.empty() ? dem::bundled_mix_table() : std::filesystem::path(a.csv));
+  calib::CampaignOptions o;
+  if (a.mixes.empty()) {
+    o.mixes = table.mixes;
+  } else {
+    for (const auto& name : a.mixes) o.mixes.push_back(table.find(name));
+  }
+  o.base = a.common.options();
+  o.cold_starts = a.cold_starts;
+  o.refit_pass = !a.no_refit;
+  o.parallel = a.parallel;
+  o.out_dir = a.out;
+  {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out_dir, ec);
+    if (ec || !std::filesystem::is_directory(o.out_dir))
+      throw dem::InputError("--out " + a.out + ": cannot create the output folder (" + ec.message() + ")");
+    const dem::h5::AtomicPath probe(o.out_dir / "report.md");  // writable, before any run
+  }
+  const auto abs_out = std::filesystem::absolute(o.out_dir);
+  o.base.spec.cache_dir = a.common.cache_dir.empty() ? abs_out.parent_path() / ".demcal_cache"
+                                                     : std::filesystem::path(a.common.cache_dir);
+  std::mutex err_mutex;
+  o.on_evaluation = [&](const std::string& label, const calib::CalibrationProgress& p) {
+    std::lock_guard lock(err_mutex);
+    std::cerr << evaluation_line(label, p) << std::endl;
+  };
+  o.log = [&](const std::string& line) {
+    std::lock_guard lock(err_mutex);
+    std::cerr << line << std::endl;
+  };
+  calib::LocalExecutor executor(a.common.workers());
+  const calib::SavingsReport rep = calib::run_savings(o, executor);
+  const auto files = calib::write_savings_report(rep, o.out_dir);
+
+  if (a.json) {
+    json mixes = json::array();
+    for (const auto& m : rep.mixes) {
+      json cold = json::array();
+      for (const auto& c : m.cold) cold.push_back({{"evaluations", c.evaluations}, {"converged", c.converged},
+                                                   {"start_pb_strength_mpa", c.start_pb_strength_pa / kMPa}});
+      mixes.push_back({{"mix", m.mix.name},
+                       {"target_mpa", m.warm.target_pa / kMPa},
+                       {"pb_strength_mpa", m.warm.pb_strength_pa / kMPa},
+                       {"simulated_mpa", m.warm.simulated_pa / kMPa},
+                       {"rel_error", m.warm.rel_error},
+                       {"converged", m.warm.converged},
+                       {"warm_evaluations", m.warm.evaluations},
+                       {"warm_start_pb_strength_mpa", m.warm.start_pb_strength_pa / kMPa},
+                       {"warm_wall_seconds", m.warm.wall_seconds},
+                       {"refit_evaluations", m.refit ? json(m.refit->evaluations) : json(nullptr)},
+                       {"cold", cold}});
+    }
+    json paths = json::array();
+    for (const auto& f : files) paths.push_back(f.string());
+    print_json({{"resolution", rep.resolution},
+                {"seeds", rep.seeds},
+                {"tolerance", rep.tolerance},
+                {"method", rep.method},
+                {"backend", rep.backend},
+                {"workers", rep.workers},
+                {"mean_particles", rep.mean_particles},
+                {"warm", phase_json(rep.warm)},
+                {"cold", phase_json(rep.cold)},
+                {"refit", phase_json(rep.refit)},
+                {"paper", {{"warm_iterations_at_most", 4}, {"cold_iterations_at_least", 12}}},
+                {"packings_generated", rep.packings_generated},
+                {"genesis_seconds", rep.genesis_seconds},
+                {"repack_seconds_saved", rep.repack_seconds_saved},
+                {"ucs_runs", rep.ucs_runs},
+                {"wall_seconds", rep.wall_seconds},
+                {"mixes", mixes},
+                {"files", paths}});
+  } else {
+    std::cout << calib::savings_markdown(rep) << "\nwritten:";
+    for (const auto& f : files) std::cout << ' ' << f.string();
+    std::cout << '\n';
+  }
+  return rep.warm.converged == rep.warm.calibrations ? 0 : 3;
+}
+
+}  // namespace
+
+void add_savings_command(CLI::App& app, CommandContext& ctx) {
+  auto a = std::make_shared<SavingsArgs>();
+  auto* cmd = app.add_subcommand("savings", "Calibrate every mix warm and cold and report the savings");
+  cmd->add_option("csv", a->csv, "mix table (default: bundled datasets/no_fines_concrete.csv)");
+  cmd->add_option("--mix", a->mixes, "only these mixes (repeatable; default: all)");
+  cmd->add_option("--cold-starts", a->cold_starts, "random starts per mix (default 5)")->check(CLI::Range(0, 1000));
+  cmd->add_option("--parallel", a->parallel, "calibrations in flight at once (default 0: all of a phase)");
+  cmd->add_flag("--no-refit", a->no_refit, "skip the pass from the leave-one-out refitted estimator");
+  cmd->add_option("--out", a->out, "output folder (default demcal_savings)");
+  cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
+  a->common.add_to(cmd);
+  cmd->callback([a, &ctx] { ctx.exit_code = run_savings(*a); });
+}
+
+}  // namespace demcal::cli
