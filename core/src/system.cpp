@@ -25,7 +25,8 @@ double truncated_normal(Rng& rng, double mean, double sdev_fraction) {
   return mean * 1e-3;
 }
 
-double sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+// Branch-free sign (0 at 0): the damping signs are unpredictable, a branch would mispredict often.
+double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
 
 // Local non-viscous damping, F_d = -alpha |F| sign(v) per component (Cundall 1987; PFC).
 Vec3 damped(const Vec3& f, const Vec3& v, double alpha) {
@@ -50,7 +51,9 @@ std::size_t System::install_bonds(double gap_tolerance_m, std::uint64_t seed) {
     const double sc = truncated_normal(rng, material.bond.tensile_strength_pa, material.bond.tensile_sdev_fraction);
     const double c = truncated_normal(rng, material.bond.cohesion_pa, material.bond.cohesion_sdev_fraction);
     bonds.strength.push_back({sc, c});
-    bonds.constants.push_back(bond::bond_constants(material.bond, p.radius_m[pr[0]], p.radius_m[pr[1]]));
+    bonds.constants.push_back(bond::bond_constants(
+        material.bond, p.radius_m[pr[0]], p.radius_m[pr[1]],
+        contact::linear_normal_stiffness(material.contact, p.radius_m[pr[0]], p.radius_m[pr[1]])));
     bonds.state.emplace_back();
     bonds.status.push_back(BondStatus::Intact);
   }
@@ -197,14 +200,13 @@ void System::rebuild_neighbors() {
   torque_.assign(n, {});
   wall_force_.assign(n, {});
   wall_torque_.assign(n, {});
-  position_at_rebuild_ = p.position_m;
   wall_point_at_rebuild_.resize(walls.size());
   wall_radius_at_rebuild_.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
     wall_point_at_rebuild_[w] = walls[w].point_m;
     wall_radius_at_rebuild_[w] = walls[w].radius_m;
   }
-  max_disp2_since_rebuild_ = 0.0;
+  max_disp_since_rebuild_m_ = 0.0;
   neighbors_valid_ = true;
 }
 
@@ -238,7 +240,8 @@ void System::compute_interactions() {
                                p.angular_velocity_radps[i], p.angular_velocity_radps[j], ri, rj, dt);
     Vec3 f{}, mom{};
     if (g.gap_m < 0.0) {
-      const double kn = contact::linear_normal_stiffness(cp, ri, rj);
+      const double kn = bonded ? bonds.constants[static_cast<std::size_t>(b)].contact_kn
+                               : contact::linear_normal_stiffness(cp, ri, rj);
       f += contact::linear_contact_force(cp, kn, g, shear_force_[k], dt);
     } else {
       shear_force_[k] = {};
@@ -325,9 +328,9 @@ bool System::integrate() {
   const std::size_t n = p.size();
   const double dt = dt_s, alpha = material.local_damping;
   const double keep = 1.0 - background_damping_per_step;
-  double vmax2 = 0.0, disp2 = 0.0;
+  double vmax2 = 0.0;
   const int nthreads = threads_used();
-#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2, disp2) if (nthreads > 1)
+#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2) if (nthreads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = wall_force_[i] + gravity_mps2 * p.mass_kg[i];
     Vec3 t = wall_torque_[i];
@@ -358,9 +361,10 @@ bool System::integrate() {
     const double v2 = norm2(p.velocity_mps[i]);
     // NaN propagates as "not <": treat it as infinite.
     vmax2 = std::max(vmax2, v2 < std::numeric_limits<double>::infinity() ? v2 : std::numeric_limits<double>::infinity());
-    disp2 = std::max(disp2, norm2(p.position_m[i] - position_at_rebuild_[i]));
   }
-  max_disp2_since_rebuild_ = disp2;
+  // Bound on the largest displacement since the last rebuild (sum of the per-step maxima): cheaper
+  // than comparing every position with its value at the rebuild, and never smaller than it.
+  if (vmax2 < std::numeric_limits<double>::infinity()) max_disp_since_rebuild_m_ += std::sqrt(vmax2) * dt;
   if (!(vmax2 < std::numeric_limits<double>::infinity()) || std::isnan(vmax2)) {
     health_ = {false, "non-finite particle velocity (NaN/inf) at step " + std::to_string(steps) +
                           ": the time step is too large for the stiffness or particles overlap too much; "
@@ -390,7 +394,7 @@ bool System::step() {
     for (std::size_t w = 0; w < walls.size(); ++w)
       wall_disp = std::max(wall_disp, norm(walls[w].point_m - wall_point_at_rebuild_[w]) +
                                           std::fabs(walls[w].radius_m - wall_radius_at_rebuild_[w]));
-    const double pd = std::sqrt(max_disp2_since_rebuild_);
+    const double pd = max_disp_since_rebuild_m_;
     if (2.0 * pd > skin_m || pd + wall_disp > skin_m) rebuild_neighbors();
   }
   compute_interactions();

@@ -52,6 +52,7 @@ void BM_BondedSpecimenStep(benchmark::State& state) {
   const double particles = static_cast<double>(s.particles.size());
   state.counters["particles"] = particles;
   state.counters["interactions"] = interactions;
+  state.counters["pairs_in_list"] = static_cast<double>(s.interaction_count());
   state.counters["threads"] = static_cast<double>(s.threads_used());
   state.counters["ns_per_interaction_step"] =
       benchmark::Counter(interactions, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);

@@ -94,11 +94,10 @@ class System {
   std::vector<std::vector<std::uint32_t>> wall_candidates_;
   std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per candidate slot (index by particle)
   std::vector<Vec3> force_, torque_, wall_force_, wall_torque_;
-  std::vector<Vec3> position_at_rebuild_;
   std::vector<Vec3> wall_point_at_rebuild_;
   std::vector<double> wall_radius_at_rebuild_;
   std::vector<std::vector<BreakEvent>> broken_scratch_;  // per-thread break events of one step
-  double max_disp2_since_rebuild_ = 0.0;
+  double max_disp_since_rebuild_m_ = 0.0;
   bool neighbors_valid_ = false;
   double min_radius_ = 0.0;
   Health health_;

@@ -36,14 +36,15 @@ struct BondConstants {
   double inv_area;                ///< 1 / A                     [1/m^2]
   double radius_over_inertia;     ///< Rb / I                    [1/m^3]
   double radius_over_polar;       ///< Rb / J                    [1/m^3]
+  double contact_kn;              ///< linear-contact kn of the same pair (for when it overlaps) [N/m]
 };
 
-inline BondConstants bond_constants(const ParallelBondParams& p, double ri, double rj) {
+inline BondConstants bond_constants(const ParallelBondParams& p, double ri, double rj, double contact_kn) {
   const BondSection s = bond_section(p, ri, rj);
   const double kn = bond_normal_stiffness_per_area(p, ri, rj);
   const double ks = kn / p.stiffness_ratio;
   return {kn * s.area_m2, ks * s.area_m2, kn * s.inertia_m4, ks * s.polar_m4, 1.0 / s.area_m2,
-          s.radius_m / s.inertia_m4, s.radius_m / s.polar_m4};
+          s.radius_m / s.inertia_m4, s.radius_m / s.polar_m4, contact_kn};
 }
 
 /// State carried by a bond, all acting on end i (end j gets the opposite force and moments).
@@ -85,12 +86,19 @@ inline BondStatus update_bond(double beta, const BondConstants& c, double rest_d
   b.twist_moment_nm += c.ks_polar * twist * dt;
   contact::rotate_into_plane(b.bend_moment_nm, g);
   b.bend_moment_nm += bend * (c.kn_inertia * dt);
-  const BondStress st = bond_stress(beta, c, b);
+  // Failure checks of bond_stress() without square roots: sigma >= sigma_c  <=>
+  // beta |Mb| Rb/I >= sigma_c - Fn/A, and tau >= tau_c  <=>  |Fs|/A >= tau_c - beta |Mt| Rb/J.
+  const double sigma_n = b.normal_force_n * c.inv_area;
   BondStatus status = BondStatus::Intact;
-  if (st.sigma_pa >= strength.tensile_pa) {
+  const double bend_room = strength.tensile_pa - sigma_n;
+  const double bend_stress2 = beta * beta * norm2(b.bend_moment_nm) * c.radius_over_inertia * c.radius_over_inertia;
+  if (bend_room <= 0.0 || bend_stress2 >= bend_room * bend_room) {
     status = BondStatus::BrokenTension;
-  } else if (st.tau_pa >= strength.cohesion_pa - st.sigma_n_pa * tan_friction_angle) {
-    status = BondStatus::BrokenShear;
+  } else {
+    const double shear_room = strength.cohesion_pa - sigma_n * tan_friction_angle -
+                              beta * std::fabs(b.twist_moment_nm) * c.radius_over_polar;
+    const double shear_stress2 = norm2(b.shear_force_n) * c.inv_area * c.inv_area;
+    if (shear_room <= 0.0 || shear_stress2 >= shear_room * shear_room) status = BondStatus::BrokenShear;
   }
   if (status != BondStatus::Intact) b = BondState{};
   return status;

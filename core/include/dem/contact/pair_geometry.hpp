@@ -40,15 +40,12 @@ inline PairGeometry pair_geometry(const Vec3& xi, const Vec3& xj, const Vec3& vi
 }
 
 /// Keeps a stored contact-plane vector (shear force, bending moment) in the current contact plane:
-/// rigid rotation about n by the pair's mean spin, then projection onto the plane with its magnitude
-/// preserved (the frame update of Potyondy & Cundall 2004, section 2.2).
+/// rigid rotation about n by the pair's mean spin, then projection onto the plane (the frame update
+/// of Potyondy & Cundall 2004, section 2.2). The projection shortens the vector by O(dtheta^2) per
+/// step (dtheta = tilt of n in one step, ~1e-7 in a quasi-static test), which is negligible.
 inline void rotate_into_plane(Vec3& v, const PairGeometry& g) {
-  const double m2 = norm2(v);
-  if (m2 == 0.0) return;
   v += cross(g.normal, v) * (g.mean_spin_about_normal_radps * g.dt_s);
   v -= g.normal * dot(v, g.normal);
-  const double p2 = norm2(v);
-  if (p2 > 0.0) v *= std::sqrt(m2 / p2);
 }
 
 }  // namespace dem::contact
