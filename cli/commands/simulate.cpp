@@ -20,7 +20,7 @@ namespace demcal::cli {
 namespace {
 
 struct SimulateFlags {
-  std::string config, mix, data, resolution, shape, h5;
+  std::string config, mix, data, resolution, shape, h5, packing_out;
   double pb_strength_mpa = NAN, sdev_fraction = NAN, strain_rate = NAN, width_mm = NAN, height_mm = NAN;
   double target_particles = NAN;
   long long seed = -1;
@@ -93,6 +93,7 @@ int run_simulate(const SimulateFlags& f) {
   if (cfg.cohesion_ratio) cfg.material.bond.cohesion_pa = *cfg.cohesion_ratio * *cfg.pb_strength_pa;
   cfg.material.require_valid();
   if (!f.h5.empty()) dem::h5::AtomicPath probe(f.h5);  // fail early on an unwritable output
+  if (!f.packing_out.empty()) dem::h5::AtomicPath probe(f.packing_out);
 
   Progress progress(f.quiet);
   cfg.genesis.seed = cfg.seed;
@@ -102,6 +103,19 @@ int run_simulate(const SimulateFlags& f) {
     progress.line("[genesis] " + stage + " " + fixed(100.0 * frac, 0) + " %");
   };
   const dem::Packing packing = dem::generate_packing(mix.fractions, cfg.genesis);
+  if (!f.packing_out.empty()) {
+    std::string text = "# demcal packing: x_m y_m z_m radius_m; vessel " + std::to_string(packing.box_min_m.x) + " " +
+                       std::to_string(packing.box_min_m.y) + " " + std::to_string(packing.box_min_m.z) + " .. " +
+                       std::to_string(packing.box_max_m.x) + " " + std::to_string(packing.box_max_m.y) + " " +
+                       std::to_string(packing.box_max_m.z) + "\n";
+    char line[160];
+    for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
+      std::snprintf(line, sizeof(line), "%.17g %.17g %.17g %.17g\n", packing.position_m[i].x, packing.position_m[i].y,
+                    packing.position_m[i].z, packing.radius_m[i]);
+      text += line;
+    }
+    write_text_file(f.packing_out, text);
+  }
   cfg.test.bond_seed = cfg.seed;
   cfg.test.threads = f.threads;
   cfg.test.progress = [&](const dem::lab::UniaxialProgress& p) {
@@ -131,6 +145,7 @@ int run_simulate(const SimulateFlags& f) {
                      {"bonds_broken_tension", r.broken_tension},
                      {"bonds_broken_shear", r.broken_shear},
                      {"steps", r.steps},
+                     {"relax_steps", r.relax_steps},
                      {"genesis_steps", packing.steps},
                      {"dt_s", r.dt_s},
                      {"resolution", std::string(dem::to_string(cfg.genesis.resolution))},
@@ -187,6 +202,7 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--strain-rate-per-s", flags->strain_rate, "platen strain rate [1/s] (default 0.5)");
   sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)");
   sub->add_option("--h5", flags->h5, "write results to this HDF5 file");
+  sub->add_option("--packing-out", flags->packing_out, "also write the packing as text (x y z r in m) for other codes");
   sub->add_flag("--json", flags->json, "print one JSON object on stdout");
   sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
   sub->callback([flags, sub, &ctx, &app] {
