@@ -31,6 +31,12 @@ struct SimulateFlags {
   [[nodiscard]] bool has(const char* flag) const { return given.count(flag) > 0; }
 };
 
+std::string scientific(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*e", digits - 1, v);
+  return buf;
+}
+
 double positive_flag(double v, const char* flag) {
   if (!std::isfinite(v) || !(v > 0.0))
     throw dem::InputError(std::string(flag) + ": " + std::to_string(v) + " must be a finite number > 0");
@@ -176,7 +182,7 @@ int run_simulate(const SimulateFlags& f) {
             {"platen force imbalance at peak [%]", fixed(100.0 * r.platen_imbalance_at_peak, 2) +
                                                        (r.platen_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
             {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
-                                                   std::to_string(r.dt_s)},
+                                                   scientific(r.dt_s, 3)},
             {"wall time [s] (threads)", fixed(total_s, 2) + " (" + std::to_string(r.threads) + ")"}};
   std::cout << t.render();
   if (!f.h5.empty()) std::cout << "results: " << f.h5 << '\n';

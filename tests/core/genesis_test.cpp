@@ -76,4 +76,20 @@ TEST(Genesis, SmallCubeReachesTheIsotropicStressAndTheBulkDensity) {
   EXPECT_NE(p.key, dem::packing_key(mix.fractions, o));
 }
 
+TEST(Genesis, CylinderParticlesStayInsideTheMantle) {
+  dem::GenesisOptions o;
+  o.geometry = {dem::Shape::Cylinder, 0.05, 0.1};
+  o.target_particles = 300;
+  o.threads = 1;
+  const auto table = dem::load_mix_table(dem::bundled_mix_table());
+  const dem::Packing p = dem::generate_packing(table.find("Light N").fractions, o);
+  const double R = p.box_max_m.x;  // cylinder radius after genesis
+  EXPECT_NEAR(R, 0.025, 1e-12);    // the vessel keeps its nominal size
+  for (std::size_t i = 0; i < p.position_m.size(); ++i) {
+    const double rr = std::hypot(p.position_m[i].x - p.box_min_m.x, p.position_m[i].y - p.box_min_m.y);
+    EXPECT_LT(rr + p.radius_m[i], R + 0.05 * p.radius_m[i]) << i;  // overlap with the mantle stays small
+  }
+  EXPECT_NEAR(p.vessel_volume_m3, 3.14159265358979 * 0.025 * 0.025 * 0.1, 1e-12);
+}
+
 }  // namespace
