@@ -247,7 +247,8 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
     s.particles.inv_mass_per_kg[i] = 1.0 / m;
     s.particles.inv_inertia_per_kgm2[i] = 1.0 / (0.4 * m * radius[i] * radius[i]);
   }
-  s.dt_s = s.critical_time_step(0.5, 10);
+  // Safety 0.35: while growing, a particle can touch more neighbours and walls than it will at rest.
+  s.dt_s = s.critical_time_step(0.35, 10);
   double rmin = *std::min_element(radius.begin(), radius.end());
   s.skin_m = 0.3 * rmin;
 

@@ -328,9 +328,9 @@ bool System::integrate() {
   const std::size_t n = p.size();
   const double dt = dt_s, alpha = material.local_damping;
   const double keep = 1.0 - background_damping_per_step;
-  double vmax2 = 0.0;
+  double vmax2 = 0.0, rel2 = 0.0;  // max |v|^2 and max (|v| dt / R)^2 over the particles
   const int nthreads = threads_used();
-#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2) if (nthreads > 1)
+#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2, rel2) if (nthreads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = wall_force_[i] + gravity_mps2 * p.mass_kg[i];
     Vec3 t = wall_torque_[i];
@@ -360,7 +360,9 @@ bool System::integrate() {
     p.position_m[i] += p.velocity_mps[i] * dt;
     const double v2 = norm2(p.velocity_mps[i]);
     // NaN propagates as "not <": treat it as infinite.
-    vmax2 = std::max(vmax2, v2 < std::numeric_limits<double>::infinity() ? v2 : std::numeric_limits<double>::infinity());
+    const double v2f = v2 < std::numeric_limits<double>::infinity() ? v2 : std::numeric_limits<double>::infinity();
+    vmax2 = std::max(vmax2, v2f);
+    rel2 = std::max(rel2, v2f * dt * dt / (p.radius_m[i] * p.radius_m[i]));
   }
   // Bound on the largest displacement since the last rebuild (sum of the per-step maxima): cheaper
   // than comparing every position with its value at the rebuild, and never smaller than it.
@@ -371,14 +373,12 @@ bool System::integrate() {
                           "reduce the time-step safety factor or check the micro-parameters"};
     return false;
   }
-  const double step_disp = std::sqrt(vmax2) * dt;
-  if (step_disp > 0.1 * min_radius_) {
-    std::ostringstream s;
-    s << "runaway kinetic energy at step " << steps << ": a particle moved " << step_disp
-      << " m in one step (> 10 % of the smallest radius " << min_radius_
-      << " m); likely cause: time step above the critical one (dt = " << dt
+  if (rel2 > 0.01) {  // some particle moved more than 10 % of its own radius in one step
+    std::ostringstream m;
+    m << "runaway kinetic energy at step " << steps << ": a particle moved " << std::sqrt(rel2)
+      << " of its radius in one step (limit 0.1); likely cause: time step above the critical one (dt = " << dt
       << " s), a far too fast platen, or an unstable stiffness combination";
-    health_ = {false, s.str()};
+    health_ = {false, m.str()};
     return false;
   }
   return true;
