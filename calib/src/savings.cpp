@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <sys/resource.h>
+
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/packing_io.hpp"
@@ -34,6 +36,8 @@ using Clock = std::chrono::steady_clock;
 // needed ..., while using the ... estimation model the number of iterations were maximum 4".
 constexpr int kPaperColdIterationsAtLeast = 12;
 constexpr int kPaperWarmIterationsAtMost = 4;
+// Errors below this are drawn at it (an exact hit would be off a log axis).
+constexpr double kPlotFloorPercent = 0.01;
 
 std::string fmt(double v, int digits) {
   if (!std::isfinite(v)) return "n/a";
@@ -45,6 +49,14 @@ std::string fmt(double v, int digits) {
 std::string pct(double fraction, int digits = 2) { return fmt(100.0 * fraction, digits); }
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// User + system CPU time of this process (all threads) so far.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
 
 struct Job {
   std::string label;
@@ -74,9 +86,10 @@ void run_jobs(std::vector<Job>& jobs, std::size_t parallel, Executor& executor) 
     if (j.error) std::rethrow_exception(j.error);
 }
 
-PhaseStats stats_of(const std::vector<const CalibrationResult*>& results, double wall) {
+PhaseStats stats_of(const std::vector<const CalibrationResult*>& results, double wall, double cpu) {
   PhaseStats s;
   s.wall_seconds = wall;
+  s.cpu_seconds = cpu;
   for (const auto* r : results) {
     ++s.calibrations;
     s.converged += r->converged ? 1 : 0;
@@ -129,6 +142,7 @@ std::vector<std::string> CampaignOptions::validate() const {
 
 SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
   const auto t0 = Clock::now();
+  const double cpu0 = cpu_seconds();
   if (const auto problems = o.validate(); !problems.empty()) {
     std::string m;
     for (const auto& p : problems) m += (m.empty() ? "" : "; ") + p;
@@ -177,8 +191,9 @@ SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
   std::vector<Job> warm;
   for (const auto& m : o.mixes) warm.push_back(job_for(m, "warm", StartSpec{}));
   auto tp = Clock::now();
+  double cp = cpu_seconds();
   run_jobs(warm, o.parallel, executor);
-  const double warm_wall = seconds_since(tp);
+  const double warm_wall = seconds_since(tp), warm_cpu = cpu_seconds() - cp;
 
   // Phase 2: cold, N random picks per mix, on the packings phase 1 made.
   std::vector<Job> cold;
@@ -191,8 +206,9 @@ SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
     }
   if (!cold.empty()) log("cold: " + std::to_string(cold.size()) + " calibrations from random starts");
   tp = Clock::now();
+  cp = cpu_seconds();
   run_jobs(cold, o.parallel, executor);
-  const double cold_wall = seconds_since(tp);
+  const double cold_wall = seconds_since(tp), cold_cpu = cpu_seconds() - cp;
 
   for (std::size_t i = 0; i < o.mixes.size(); ++i) {
     MixSavings ms;
@@ -240,8 +256,9 @@ SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
     log("refit: " + std::to_string(refit.size()) + " mixes from the leave-one-out refitted estimator");
   }
   tp = Clock::now();
+  cp = cpu_seconds();
   run_jobs(refit, o.parallel, executor);
-  const double refit_wall = seconds_since(tp);
+  const double refit_wall = seconds_since(tp), refit_cpu = cpu_seconds() - cp;
   for (std::size_t i = 0; i < refit.size(); ++i) rep.mixes[i].refit = refit[i].result;
 
   std::vector<const CalibrationResult*> w, c, r, all;
@@ -255,9 +272,9 @@ SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
   all = w;
   all.insert(all.end(), c.begin(), c.end());
   all.insert(all.end(), r.begin(), r.end());
-  rep.warm = stats_of(w, warm_wall);
-  rep.cold = stats_of(c, cold_wall);
-  rep.refit = stats_of(r, refit_wall);
+  rep.warm = stats_of(w, warm_wall, warm_cpu);
+  rep.cold = stats_of(c, cold_wall, cold_cpu);
+  rep.refit = stats_of(r, refit_wall, refit_cpu);
   for (const auto* x : all) {
     rep.packings_generated += x->packings_generated;
     rep.genesis_seconds += x->genesis_seconds;
@@ -284,6 +301,7 @@ SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
   }
   rep.mean_particles = particle_runs ? particles / static_cast<double>(particle_runs) : 0.0;
   rep.wall_seconds = seconds_since(t0);
+  rep.cpu_seconds = cpu_seconds() - cpu0;
   return rep;
 }
 
@@ -323,13 +341,17 @@ std::string savings_markdown(const SavingsReport& rep) {
        << " | " << fmt(ms.warm.simulated_pa / kMPa, 2) << " | " << pct(ms.warm.rel_error) << " |\n";
   }
 
+  md << "\nPer-mix wall times overlap: the calibrations of a phase run at the same time and share the "
+     << rep.workers << " workers (the phase's own wall time is below).\n";
+
   auto phase_line = [&](const char* name, const PhaseStats& s, const std::string& paper) {
     md << "| " << name << " | " << s.calibrations << " (" << s.converged << " converged) | " << fmt(s.mean_evaluations(), 2)
-       << " | " << s.max_evaluations << " | " << s.ucs_runs << " | " << fmt(s.wall_seconds, 1) << " | " << paper << " |\n";
+       << " | " << s.max_evaluations << " | " << s.ucs_runs << " | " << fmt(s.wall_seconds, 1) << " | "
+       << fmt(s.cpu_seconds, 1) << " | " << paper << " |\n";
   };
   md << "\n## Against the paper\n\n"
-     << "| start | calibrations | evaluations per mix, mean | max | UCS runs | wall s (phase) | seed 000 |\n"
-     << "|---|---|---|---|---|---|---|\n";
+     << "| start | calibrations | evaluations per mix, mean | max | UCS runs | wall s (phase) | CPU s (phase) | seed 000 |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   phase_line("estimator (warm)", rep.warm, "at most " + std::to_string(kPaperWarmIterationsAtMost) + " iterations");
   phase_line("random pick (cold)", rep.cold, "at least " + std::to_string(kPaperColdIterationsAtLeast) + " iterations");
   if (rep.refit.calibrations > 0) phase_line("estimator refitted on our DEM, leave-one-out", rep.refit, "-");
@@ -343,7 +365,8 @@ std::string savings_markdown(const SavingsReport& rep) {
      << "- Re-packing before every UCS run (the paper's step 2 at every iteration) would have added "
      << fmt(rep.repack_seconds_saved, 1) << " s of worker time (each reused packing's own measured genesis time); "
      << "with " << rep.workers << " workers that is about " << fmt(rep.repack_seconds_saved / std::max(1, rep.workers), 1)
-     << " s of wall time, against " << fmt(rep.wall_seconds, 1) << " s for the whole campaign.\n";
+     << " s of wall time, against " << fmt(rep.wall_seconds, 1) << " s for the whole campaign ("
+     << fmt(rep.cpu_seconds, 1) << " s of CPU time).\n";
 
   md << "\n## Table 2 as our DEM sees it\n\n"
      << "| mix | ρ kg/m³ | σcomp MPa | σpb MPa (paper, PFC3D) | σpb MPa (ours) | ours / paper | converged |\n"
@@ -449,7 +472,6 @@ std::vector<std::filesystem::path> write_savings_report(const SavingsReport& rep
   dem::plot::Chart chart;
   chart.title = "Calibration convergence (" + rep.resolution + ", " + std::to_string(rep.seeds) + " packings per evaluation)";
   chart.x.label = "evaluation";
-  chart.x.min = 0.5;
   chart.y.label = "|simulated / target - 1| (%)";
   chart.y.log_scale = true;
   chart.reference_lines.push_back({100.0 * rep.tolerance, "tolerance " + pct(rep.tolerance, 1) + " %"});
@@ -464,7 +486,7 @@ std::vector<std::filesystem::path> write_savings_report(const SavingsReport& rep
       const double e = 100.0 * std::fabs(r.history[i].rel_error);
       if (!std::isfinite(e)) continue;
       s.x.push_back(static_cast<double>(i + 1));
-      s.y.push_back(std::max(e, 1e-3));
+      s.y.push_back(std::max(e, kPlotFloorPercent));
       ymin = std::min(ymin, s.y.back());
       ymax = std::max(ymax, s.y.back());
       xmax = std::max(xmax, s.x.back());
@@ -472,11 +494,20 @@ std::vector<std::filesystem::path> write_savings_report(const SavingsReport& rep
     chart.series.push_back(std::move(s));
   };
   for (std::size_t i = 0; i < rep.mixes.size(); ++i) {
-    series_of(rep.mixes[i].warm, rep.mixes[i].mix.name + " (warm)", i, false);
-    for (std::size_t c = 0; c < rep.mixes[i].cold.size(); ++c)
-      series_of(rep.mixes[i].cold[c], i == 0 && c == 0 ? "cold starts (dashed)" : "", i, true);
+    series_of(rep.mixes[i].warm, rep.mixes[i].mix.name + " (estimator start)", i, false);
+    for (const auto& c : rep.mixes[i].cold) series_of(c, "", i, true);
   }
-  chart.x.max = xmax + 0.5;
+  bool any_cold = false;
+  for (const auto& m : rep.mixes) any_cold = any_cold || !m.cold.empty();
+  if (any_cold) {  // legend entry only: dashed grey
+    dem::plot::Series key;
+    key.label = "random starts (dashed, colour of the mix)";
+    key.colour = 0x777777;
+    key.dashed = true;
+    chart.series.push_back(key);
+  }
+  chart.x.min = 1.0;
+  chart.x.max = std::max(2.0, xmax);
   chart.y.min = std::pow(10.0, std::floor(std::log10(ymin)));
   chart.y.max = std::pow(10.0, std::ceil(std::log10(ymax * 1.01)));
   if (!(chart.y.max > chart.y.min)) chart.y.max = *chart.y.min * 10.0;

@@ -28,6 +28,7 @@ struct CalibArgs {
   std::string estimator_params;
   std::string cache_dir;
   int threads = 0;
+  double standin_delay_s = 0.0;
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--seeds", seeds, "random packings per evaluation (seed 000: 5)")->check(CLI::Range(1, 1000));
@@ -46,6 +47,8 @@ struct CalibArgs {
                     "seed 000 Table 3");
     cmd->add_option("--cache-dir", cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
     cmd->add_option("--threads", threads, "UCS runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
+    cmd->add_option("--standin-delay-s", standin_delay_s, "seconds per stand-in run (to demonstrate interruption)")
+        ->check(CLI::Range(0.0, 60.0));
   }
 
   /// Options with everything but the mix, target, start and history set. InputError on bad values.
@@ -59,6 +62,7 @@ struct CalibArgs {
     o.spec.genesis.geometry.width_m = o.spec.genesis.geometry.height_m = size_mm * dem::units::kMillimetre;
     if (particles > 0.0) o.spec.genesis.target_particles = particles;
     o.spec.backend = *calib::parse_backend(backend);
+    o.spec.standin.delay_s = standin_delay_s;
     o.tolerance = tol;
     o.method = *calib::parse_method(method);
     o.max_evaluations = max_evals;

@@ -24,7 +24,8 @@ using nlohmann::json;
 
 struct CalibrateArgs {
   std::string mix, csv, start = "estimator", h5;
-  double target_mpa = std::nan("");
+  double target_mpa = 0.0;
+  bool target_given = false;
   std::uint64_t cold_seed = 1;
   bool restart = false, json = false;
   CalibArgs common;
@@ -66,15 +67,17 @@ int run_calibrate(const CalibrateArgs& a) {
   const dem::Mix& mix = table.find(a.mix);
   calib::CalibrationOptions o = a.common.options();
   o.spec.mix = mix;
-  if (!std::isnan(a.target_mpa) && !(std::isfinite(a.target_mpa) && a.target_mpa > 0.0))
+  if (a.target_given && !(std::isfinite(a.target_mpa) && a.target_mpa > 0.0))
     throw dem::InputError("--target-mpa " + std::to_string(a.target_mpa) + ": must be > 0");
-  o.target_pa = std::isnan(a.target_mpa) ? mix.fc_pa : a.target_mpa * kMPa;
+  o.target_pa = a.target_given ? a.target_mpa * kMPa : mix.fc_pa;
   o.start = calib::parse_start(a.start);
   o.start.cold_seed = a.cold_seed;
   o.restart = a.restart;
-  if (o.spec.backend == calib::Backend::StandIn)
+  if (o.spec.backend == calib::Backend::StandIn) {
     o.spec.standin = calib::standin_for_mix(mix, estimator::predict_pb_pa(o.estimator_params, {mix.aggregate, mix.grading,
                                                                                                 mix.density_kg_m3, o.target_pa}));
+    o.spec.standin.delay_s = a.common.standin_delay_s;
+  }
   if (const auto problems = o.validate(); !problems.empty()) {
     std::string m;
     for (const auto& p : problems) m += (m.empty() ? "" : "; ") + p;
@@ -172,14 +175,17 @@ void add_calibrate_command(CLI::App& app, CommandContext& ctx) {
   auto* cmd = app.add_subcommand("calibrate", "Calibrate one mix's mean parallel-bond strength against its strength");
   cmd->add_option("--mix", a->mix, "mix name, e.g. \"Crushed A\"")->required();
   cmd->add_option("--csv", a->csv, "mix table (default: bundled datasets/no_fines_concrete.csv)");
-  cmd->add_option("--target-mpa", a->target_mpa, "target mean compressive strength (default: the mix's fc)");
+  auto* target = cmd->add_option("--target-mpa", a->target_mpa, "target mean compressive strength (default: the mix's fc)");
   cmd->add_option("--start", a->start, "estimator (default), cold (a random pick) or a bond strength in MPa");
   cmd->add_option("--cold-seed", a->cold_seed, "which random pick for --start cold (default 1)");
   cmd->add_option("--h5", a->h5, "history file (default: calibration_<mix>_<hash of the inputs>.h5)");
   cmd->add_flag("--restart", a->restart, "discard a history file recorded with other inputs");
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
   a->common.add_to(cmd);
-  cmd->callback([a, &ctx] { ctx.exit_code = run_calibrate(*a); });
+  cmd->callback([a, target, &ctx] {
+    a->target_given = target->count() > 0;
+    ctx.exit_code = run_calibrate(*a);
+  });
 }
 
 }  // namespace demcal::cli

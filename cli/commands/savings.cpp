@@ -30,7 +30,7 @@ struct SavingsArgs {
 
 json phase_json(const calib::PhaseStats& s) {
   return {{"calibrations", s.calibrations}, {"converged", s.converged}, {"evaluations_mean", s.mean_evaluations()},
-          {"evaluations_max", s.max_evaluations}, {"ucs_runs", s.ucs_runs}, {"wall_seconds", s.wall_seconds}};
+          {"evaluations_max", s.max_evaluations}, {"ucs_runs", s.ucs_runs}, {"wall_seconds", s.wall_seconds}, {"cpu_seconds", s.cpu_seconds}};
 }
 
 int run_savings(const SavingsArgs& a) {
@@ -105,6 +105,7 @@ int run_savings(const SavingsArgs& a) {
                 {"repack_seconds_saved", rep.repack_seconds_saved},
                 {"ucs_runs", rep.ucs_runs},
                 {"wall_seconds", rep.wall_seconds},
+                {"cpu_seconds", rep.cpu_seconds},
                 {"mixes", mixes},
                 {"files", paths}});
   } else {

@@ -50,6 +50,7 @@ struct MixSavings {
 struct PhaseStats {
   std::size_t calibrations = 0, converged = 0, evaluations = 0, max_evaluations = 0, ucs_runs = 0;
   double wall_seconds = 0.0;    ///< the phase as the user waited for it
+  double cpu_seconds = 0.0;     ///< user + system time of the process during the phase
   [[nodiscard]] double mean_evaluations() const;
 };
 
@@ -67,6 +68,7 @@ struct SavingsReport {
   double dem_seconds = 0.0;             ///< sum of evaluation wall times over all calibrations
   std::size_t ucs_runs = 0;
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;             ///< user + system time of this process during the campaign
   /// Table 2 as our DEM sees it, and the estimator refitted on it (base model, f_ratio held at its
   /// start as in `demcal estimator fit`).
   estimator::Dataset table2;
