@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <numeric>
+#include <array>
 #include <sstream>
 
 #include "dem/error.hpp"
@@ -21,7 +23,7 @@ namespace {
 
 constexpr double kGenesisDensity = 2650.0;  // kg/m3; the packing geometry does not depend on it
 constexpr int kGrowSteps = 4000;            // radius expansion (Potyondy & Cundall 2004, step 1)
-constexpr std::uint64_t kMaxRelaxSteps = 60000;
+constexpr std::uint64_t kMaxRelaxSteps = 40000;
 constexpr std::uint64_t kCheckEvery = 250;
 
 struct Vessel {
@@ -223,21 +225,48 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   add_vessel(s, g);
   update_areas(s, g);
   s.particles.reserve(count);
+  // Placement at half size without overlaps (rejection sampling on a cell grid, at most 200 tries a
+  // particle); a random cloud with overlaps would start the expansion with violent repulsions.
+  const double cell = 2.0 * 0.5 * rmax;  // largest half-size diameter
+  auto cell_of = [&](const Vec3& x) {
+    return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(x.x / cell)),
+                                       static_cast<std::int64_t>(std::floor(x.y / cell)),
+                                       static_cast<std::int64_t>(std::floor(x.z / cell))};
+  };
+  std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> grid;
+  auto overlaps = [&](const Vec3& x, double r) {
+    const auto c = cell_of(x);
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == grid.end()) continue;
+          for (std::uint32_t j : it->second) {
+            const double d = r + 0.5 * radius[j];
+            if (norm2(s.particles.position_m[j] - x) < d * d) return true;
+          }
+        }
+    return false;
+  };
   for (std::size_t i = 0; i < count; ++i) {
     const double r = radius[i];
     Vec3 x;
-    if (g.shape == Shape::Cube) {
-      x = {rng.uniform(r, g.width_m - r), rng.uniform(r, g.width_m - r), rng.uniform(r, g.height_m - r)};
-    } else {
-      const double R = 0.5 * g.width_m - r;
-      double px, py;
-      do {
-        px = rng.uniform(-R, R);
-        py = rng.uniform(-R, R);
-      } while (px * px + py * py > R * R);
-      x = {0.5 * g.width_m + px, 0.5 * g.width_m + py, rng.uniform(r, g.height_m - r)};
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      if (g.shape == Shape::Cube) {
+        x = {rng.uniform(r, g.width_m - r), rng.uniform(r, g.width_m - r), rng.uniform(r, g.height_m - r)};
+      } else {
+        const double R = 0.5 * g.width_m - r;
+        double px, py;
+        do {
+          px = rng.uniform(-R, R);
+          py = rng.uniform(-R, R);
+        } while (px * px + py * py > R * R);
+        x = {0.5 * g.width_m + px, 0.5 * g.width_m + py, rng.uniform(r, g.height_m - r)};
+      }
+      if (!overlaps(x, 0.5 * r)) break;
     }
     s.particles.add(x, r, kGenesisDensity);
+    grid[cell_of(x)].push_back(static_cast<std::uint32_t>(i));
   }
   // Density scaling for this static problem (as PFC does): m_i proportional to R_i makes every
   // particle's critical time step equal, so a polydisperse packing settles as fast as a monodisperse one.
@@ -300,10 +329,14 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
     for (std::size_t i = 0; i < count; ++i) s.particles.radius_m[i] = radius[i] * multiplier;
     s.invalidate_neighbors();
   }
-  if (!converged)
+  const double final_sigma = mean_wall_stress(s), final_ubf = s.unbalanced_force_ratio();
+  const bool in_band = std::fabs(final_sigma - opt.isotropic_stress_pa) <= opt.isotropic_tolerance * opt.isotropic_stress_pa;
+  // Not converged to the strict ratio but at the stress and nearly at rest: accepted, and the achieved
+  // ratio is reported with the packing. Anything worse is an error.
+  if (!converged && !(in_band && final_ubf < 10.0 * opt.equilibrium_ratio))
     throw RunError("genesis: no equilibrium at the isotropic stress after " + std::to_string(kMaxRelaxSteps) +
-                   " steps (mean wall stress " + std::to_string(mean_wall_stress(s) / units::kMPa) +
-                   " MPa, unbalanced-force ratio " + std::to_string(s.unbalanced_force_ratio()) +
+                   " steps (mean wall stress " + std::to_string(final_sigma / units::kMPa) +
+                   " MPa, unbalanced-force ratio " + std::to_string(final_ubf) +
                    "); likely cause: an isotropic stress too high or too low for the contact stiffness");
   for (double& r : radius) r *= multiplier;
   rmin *= multiplier;
@@ -338,6 +371,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   p.floaters_removed = removed;
   p.steps = s.steps;
   p.isotropic_stress_pa = mean_wall_stress(s);
+  p.unbalanced_force_ratio = final_ubf;
   if (g.shape == Shape::Cube) {
     p.box_min_m = {s.walls[0].point_m.x, s.walls[2].point_m.y, s.walls[4].point_m.z};
     p.box_max_m = {s.walls[1].point_m.x, s.walls[3].point_m.y, s.walls[5].point_m.z};

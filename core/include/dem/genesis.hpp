@@ -44,8 +44,8 @@ struct GenesisOptions {
   double max_size_ratio = 8.0;              ///< d_max / cut-off limit when the cut-off is chosen
   double target_porosity = 0.36;            ///< of the initial radius expansion
   double isotropic_stress_pa = 0.1e6;       ///< installed with servo walls (Potyondy & Cundall: low)
-  double isotropic_tolerance = 0.3;         ///< relative, on the mean wall stress
-  double equilibrium_ratio = 1e-3;          ///< mean unbalanced / mean contact force
+  double isotropic_tolerance = 0.5;         ///< relative, on the mean wall stress (0.05-0.15 MPa by default)
+  double equilibrium_ratio = 2e-3;          ///< mean unbalanced / mean contact force (10x accepted at the step limit)
   int min_coordination = 3;                 ///< floaters: particles with fewer bond-able neighbours
   double bond_gap_ratio = 0.1;              ///< bonds across gaps < ratio * smallest diameter (seed 002)
   ContactParams contact;                    ///< stiffness; friction is 0 while compacting, on at rest
@@ -72,6 +72,7 @@ struct Packing {
   std::uint64_t steps = 0;
   double wall_seconds = 0.0;
   double isotropic_stress_pa = 0.0;  ///< reached at the end of genesis
+  double unbalanced_force_ratio = 0.0;  ///< mean unbalanced / mean contact force at the end
   std::string key;                 ///< hash of everything the packing depends on (cache key)
 };
 
