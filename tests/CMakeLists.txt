@@ -4,6 +4,7 @@ function(dem_test path)
   string(REPLACE "/" "_" name "${path}")
   add_executable(${name}_test ${path}_test.cpp)
   target_link_libraries(${name}_test PRIVATE ${ARGN} GTest::gtest_main demcal_warnings)
+  target_include_directories(${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/
   target_compile_definitions(${name}_test PRIVATE DEMCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                   DEMCAL_BINARY="$<TARGET_FILE:demcal>")
   add_dependencies(${name}_test demcal)
@@ -31,7 +32,6 @@ dem_test(core/conservation dem::core)
 dem_test(core/genesis dem::core)
 dem_test(core/specimen dem::core)
 dem_test(cli/simulate_cli dem::io nlohmann_json::nlohmann_json)
-target_include_directories(cli_simulate_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(DEMCAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

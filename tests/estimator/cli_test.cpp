@@ -16,43 +16,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-  double seconds = 0.0;
-};
+using demcal::test::CliRun;
+using demcal::test::slurp;
 
-fs::path temp_dir() {
-  const fs::path dir = fs::temp_directory_path() / ("demcal_estimator_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun demcal(const std::string& args) {
-  const fs::path dir = temp_dir();
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + DEMCAL_BINARY + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "'";
-  const auto t0 = std::chrono::steady_clock::now();
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+fs::path temp_dir() { return demcal::test::temp_dir("estimator_cli"); }
+CliRun demcal(const std::string& args) { return demcal::test::demcal(args, "estimator_cli"); }
 
 fs::path write(const std::string& name, const std::string& text) {
   const fs::path p = temp_dir() / name;
