@@ -195,7 +195,7 @@ double start_sigma_pa(const CalibrationOptions& o) {
       return estimator::predict_pb_pa(o.estimator_params, x);
     }
     case StartKind::Cold: {
-      dem::Rng rng(o.start.cold_seed, "cold-start");
+      dem::Rng rng(o.start.cold_seed, "cold-start|" + o.spec.mix.name);
       const double f = std::log(o.start.cold_range_factor);
       return o.target_pa * std::exp(rng.uniform(-f, f));
     }
@@ -332,6 +332,7 @@ CalibrationResult calibrate(const CalibrationOptions& o, Executor& executor) {
     res.ucs_runs += r.run_ok.size();
     res.failed_runs += r.run_ok.size() - r.ok_runs();
     res.dem_wall_seconds += r.wall_seconds;
+    for (const double t : r.run_seconds) res.ucs_worker_seconds += t;
     res.repack_seconds_saved += r.repack_seconds_saved();
     for (std::size_t k = 0; k < r.genesis_seconds.size(); ++k)
       if (!r.packing_from_cache[k]) {

@@ -96,6 +96,7 @@ PhaseStats stats_of(const std::vector<const CalibrationResult*>& results, double
     s.evaluations += r->evaluations;
     s.max_evaluations = std::max(s.max_evaluations, r->evaluations);
     s.ucs_runs += r->ucs_runs;
+    s.replayed += r->new_evaluations == 0 ? 1 : 0;
   }
   return s;
 }
@@ -161,7 +162,6 @@ SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
     j.options.spec.mix = mix;
     j.options.target_pa = mix.fc_pa;
     j.options.start = start;
-    j.options.restart = false;
     if (o.base.spec.backend == Backend::StandIn) {
       const double fallback = estimator::predict_pb_pa(
           o.base.estimator_params, {mix.aggregate, mix.grading, mix.density_kg_m3, mix.fc_pa});
@@ -279,7 +279,7 @@ SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
     rep.packings_generated += x->packings_generated;
     rep.genesis_seconds += x->genesis_seconds;
     rep.repack_seconds_saved += x->repack_seconds_saved;
-    rep.dem_seconds += x->dem_wall_seconds;
+    rep.ucs_worker_seconds += x->ucs_worker_seconds;
     rep.ucs_runs += x->ucs_runs;
   }
   // Mean particle count: from the packing cache files of the warm runs' first seed would need I/O;
@@ -315,12 +315,12 @@ std::string savings_markdown(const SavingsReport& rep) {
      << "search " << rep.method << ", backend " << rep.backend << ", " << rep.workers << " worker threads, git "
      << DEMCAL_GIT_REV << ".\nOne evaluation = the " << rep.seeds
      << " UCS runs at one bond strength. Warm start: the estimator (" << rep.estimator_source
-     << "). Cold start: a random pick, log-uniform within a factor 3 of the target strength (seeds 1.."
+     << "). Cold start: a random pick of the bond strength, log-uniform in [target / 3, 3 target] (seeds 1.."
      << (rep.mixes.empty() ? 0 : rep.mixes.front().cold.size()) << ").\n\n";
 
   md << "## Evaluations per mix\n\n"
-     << "| mix | target MPa | warm start σpb MPa | warm evals | warm UCS runs | warm wall s | cold evals mean | cold evals max "
-        "| cold UCS runs mean | cold wall s mean | LOO-refit start σpb MPa | LOO-refit evals | σpb MPa (ours) | simulated MPa | error % |\n"
+     << "| mix | target MPa | warm start σpb MPa | warm evals | warm UCS runs | warm s | cold evals mean | cold evals max "
+        "| cold UCS runs mean | cold s mean | LOO-refit start σpb MPa | LOO-refit evals | σpb MPa (ours) | simulated MPa | error % |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& ms : rep.mixes) {
     double ce = 0.0, cu = 0.0, cw = 0.0;
@@ -328,26 +328,30 @@ std::string savings_markdown(const SavingsReport& rep) {
     for (const auto& c : ms.cold) {
       ce += static_cast<double>(c.evaluations);
       cu += static_cast<double>(c.ucs_runs);
-      cw += c.wall_seconds;
+      cw += c.dem_wall_seconds;
       cmax = std::max(cmax, c.evaluations);
     }
     const double n = ms.cold.empty() ? std::nan("") : static_cast<double>(ms.cold.size());
     md << "| " << ms.mix.name << " | " << fmt(ms.warm.target_pa / kMPa, 1) << " | "
        << fmt(ms.warm.start_pb_strength_pa / kMPa, 2) << " | " << ms.warm.evaluations << (ms.warm.converged ? "" : " (not converged)")
-       << " | " << ms.warm.ucs_runs << " | " << fmt(ms.warm.wall_seconds, 1) << " | " << fmt(ce / n, 2) << " | "
+       << " | " << ms.warm.ucs_runs << " | " << fmt(ms.warm.dem_wall_seconds, 1) << " | " << fmt(ce / n, 2) << " | "
        << (ms.cold.empty() ? std::string("-") : std::to_string(cmax)) << " | " << fmt(cu / n, 1) << " | " << fmt(cw / n, 1)
        << " | " << (ms.refit ? fmt(ms.refit_start_pa / kMPa, 2) : "-") << " | "
        << (ms.refit ? std::to_string(ms.refit->evaluations) : "-") << " | " << fmt(ms.warm.pb_strength_pa / kMPa, 2)
        << " | " << fmt(ms.warm.simulated_pa / kMPa, 2) << " | " << pct(ms.warm.rel_error) << " |\n";
   }
 
-  md << "\nPer-mix wall times overlap: the calibrations of a phase run at the same time and share the "
+  md << "\nPer-mix times (s) are how long the calibration's evaluations took, as recorded in its history; they "
+        "overlap, because the calibrations of a phase run at the same time and share the "
      << rep.workers << " workers (the phase's own wall time is below).\n";
 
   auto phase_line = [&](const char* name, const PhaseStats& s, const std::string& paper) {
     md << "| " << name << " | " << s.calibrations << " (" << s.converged << " converged) | " << fmt(s.mean_evaluations(), 2)
-       << " | " << s.max_evaluations << " | " << s.ucs_runs << " | " << fmt(s.wall_seconds, 1) << " | "
-       << fmt(s.cpu_seconds, 1) << " | " << paper << " |\n";
+       << " | " << s.max_evaluations << " | " << s.ucs_runs << " | "
+       << (s.replayed == s.calibrations && s.calibrations > 0
+               ? std::string("from history files")
+               : fmt(s.wall_seconds, 1) + " | " + fmt(s.cpu_seconds, 1))
+       << " | " << paper << " |\n";
   };
   md << "\n## Against the paper\n\n"
      << "| start | calibrations | evaluations per mix, mean | max | UCS runs | wall s (phase) | CPU s (phase) | seed 000 |\n"
@@ -361,12 +365,15 @@ std::string savings_markdown(const SavingsReport& rep) {
   md << "\n## Packing reuse\n\n"
      << "- Geneses run: " << rep.packings_generated << " (one per mix and seed), " << fmt(rep.genesis_seconds, 1)
      << " s of worker time.\n"
-     << "- UCS runs: " << rep.ucs_runs << ", " << fmt(rep.dem_seconds, 1) << " s of evaluation wall time in all.\n"
+     << "- UCS runs: " << rep.ucs_runs << ", " << fmt(rep.ucs_worker_seconds, 1)
+     << " s of worker time in all (genesis included; every session of every calibration).\n"
      << "- Re-packing before every UCS run (the paper's step 2 at every iteration) would have added "
-     << fmt(rep.repack_seconds_saved, 1) << " s of worker time (each reused packing's own measured genesis time); "
-     << "with " << rep.workers << " workers that is about " << fmt(rep.repack_seconds_saved / std::max(1, rep.workers), 1)
-     << " s of wall time, against " << fmt(rep.wall_seconds, 1) << " s for the whole campaign ("
-     << fmt(rep.cpu_seconds, 1) << " s of CPU time).\n";
+     << fmt(rep.repack_seconds_saved, 1) << " s of worker time (each reused packing's own measured genesis time), "
+     << pct(rep.ucs_worker_seconds > 0.0 ? rep.repack_seconds_saved / rep.ucs_worker_seconds : std::nan(""), 0)
+     << " % more; with " << rep.workers << " workers about "
+     << fmt(rep.repack_seconds_saved / std::max(1, rep.workers), 1) << " s of wall time.\n"
+     << "- This run of the campaign: " << fmt(rep.wall_seconds, 1) << " s wall, " << fmt(rep.cpu_seconds, 1)
+     << " s CPU.\n";
 
   md << "\n## Table 2 as our DEM sees it\n\n"
      << "| mix | ρ kg/m³ | σcomp MPa | σpb MPa (paper, PFC3D) | σpb MPa (ours) | ours / paper | converged |\n"
@@ -405,8 +412,8 @@ std::string savings_markdown(const SavingsReport& rep) {
 
 std::string savings_csv(const SavingsReport& rep) {
   std::ostringstream s;
-  s << "mix,target_mpa,warm_start_pb_mpa,warm_evaluations,warm_ucs_runs,warm_wall_s,warm_converged,cold_starts,"
-       "cold_evaluations_mean,cold_evaluations_max,cold_ucs_runs_mean,cold_wall_s_mean,cold_converged,"
+  s << "mix,target_mpa,warm_start_pb_mpa,warm_evaluations,warm_ucs_runs,warm_evaluation_s,warm_converged,cold_starts,"
+       "cold_evaluations_mean,cold_evaluations_max,cold_ucs_runs_mean,cold_evaluation_s_mean,cold_converged,"
        "refit_start_pb_mpa,refit_evaluations,refit_ucs_runs,pb_strength_mpa,paper_pb_strength_mpa,simulated_mpa,rel_error\n";
   for (const auto& ms : rep.mixes) {
     double ce = 0.0, cu = 0.0, cw = 0.0;
@@ -414,13 +421,13 @@ std::string savings_csv(const SavingsReport& rep) {
     for (const auto& c : ms.cold) {
       ce += static_cast<double>(c.evaluations);
       cu += static_cast<double>(c.ucs_runs);
-      cw += c.wall_seconds;
+      cw += c.dem_wall_seconds;
       cmax = std::max(cmax, c.evaluations);
       cconv += c.converged ? 1 : 0;
     }
     const double n = ms.cold.empty() ? std::nan("") : static_cast<double>(ms.cold.size());
     s << '"' << ms.mix.name << "\"," << fmt(ms.warm.target_pa / kMPa, 3) << ',' << fmt(ms.warm.start_pb_strength_pa / kMPa, 4)
-      << ',' << ms.warm.evaluations << ',' << ms.warm.ucs_runs << ',' << fmt(ms.warm.wall_seconds, 2) << ','
+      << ',' << ms.warm.evaluations << ',' << ms.warm.ucs_runs << ',' << fmt(ms.warm.dem_wall_seconds, 2) << ','
       << (ms.warm.converged ? 1 : 0) << ',' << ms.cold.size() << ',' << fmt(ce / n, 3) << ',' << cmax << ','
       << fmt(cu / n, 2) << ',' << fmt(cw / n, 2) << ',' << cconv << ','
       << (ms.refit ? fmt(ms.refit_start_pa / kMPa, 4) : "") << ',' << (ms.refit ? std::to_string(ms.refit->evaluations) : "")

@@ -24,13 +24,13 @@ struct SavingsArgs {
   std::string csv, out = "demcal_savings";
   std::vector<std::string> mixes;
   std::size_t cold_starts = 5, parallel = 0;
-  bool no_refit = false, json = false;
+  bool no_refit = false, json = false, restart = false;
   CalibArgs common;
 };
 
 json phase_json(const calib::PhaseStats& s) {
   return {{"calibrations", s.calibrations}, {"converged", s.converged}, {"evaluations_mean", s.mean_evaluations()},
-          {"evaluations_max", s.max_evaluations}, {"ucs_runs", s.ucs_runs}, {"wall_seconds", s.wall_seconds}, {"cpu_seconds", s.cpu_seconds}};
+          {"evaluations_max", s.max_evaluations}, {"ucs_runs", s.ucs_runs}, {"wall_seconds", s.wall_seconds}, {"cpu_seconds", s.cpu_seconds}, {"replayed", s.replayed}};
 }
 
 int run_savings(const SavingsArgs& a) {
@@ -42,6 +42,7 @@ int run_savings(const SavingsArgs& a) {
     for (const auto& name : a.mixes) o.mixes.push_back(table.find(name));
   }
   o.base = a.common.options();
+  o.base.restart = a.restart;
   o.cold_starts = a.cold_starts;
   o.refit_pass = !a.no_refit;
   o.parallel = a.parallel;
@@ -84,6 +85,7 @@ int run_savings(const SavingsArgs& a) {
                        {"warm_evaluations", m.warm.evaluations},
                        {"warm_start_pb_strength_mpa", m.warm.start_pb_strength_pa / kMPa},
                        {"warm_wall_seconds", m.warm.wall_seconds},
+                       {"warm_evaluation_seconds", m.warm.dem_wall_seconds},
                        {"refit_evaluations", m.refit ? json(m.refit->evaluations) : json(nullptr)},
                        {"cold", cold}});
     }
@@ -103,6 +105,7 @@ int run_savings(const SavingsArgs& a) {
                 {"packings_generated", rep.packings_generated},
                 {"genesis_seconds", rep.genesis_seconds},
                 {"repack_seconds_saved", rep.repack_seconds_saved},
+                {"ucs_worker_seconds", rep.ucs_worker_seconds},
                 {"ucs_runs", rep.ucs_runs},
                 {"wall_seconds", rep.wall_seconds},
                 {"cpu_seconds", rep.cpu_seconds},
@@ -128,6 +131,7 @@ void add_savings_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_flag("--no-refit", a->no_refit, "skip the pass from the leave-one-out refitted estimator");
   cmd->add_option("--out", a->out, "output folder (default demcal_savings)");
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
+  cmd->add_flag("--restart", a->restart, "discard histories in --out recorded with other inputs");
   a->common.add_to(cmd);
   cmd->callback([a, &ctx] { ctx.exit_code = run_savings(*a); });
 }

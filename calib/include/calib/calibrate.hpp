@@ -88,7 +88,8 @@ struct StartSpec {
   StartKind kind = StartKind::Estimator;
   double value_pa = 0.0;               ///< StartKind::Value
   std::uint64_t cold_seed = 1;         ///< StartKind::Cold: which random pick
-  /// Cold range: sigma_pb in [target / f, target * f], log-uniform. The default 3 spans the bond
+  /// Cold range: sigma_pb in [target / f, target * f], log-uniform, drawn from a stream named by the
+  /// seed and the mix (so mixes get independent picks). The default 3 spans the bond
   /// strengths a modeller could guess without an estimator (seed 000 Table 2 has sigma_pb / fc
   /// from 0.78 to 1.09; a factor 3 either way covers any DEM's ratio with room to spare).
   double cold_range_factor = 3.0;
@@ -152,6 +153,7 @@ struct CalibrationResult {
   std::size_t failed_runs = 0;
   double wall_seconds = 0.0;       ///< this session
   double dem_wall_seconds = 0.0;   ///< sum of the evaluations' wall times, all sessions
+  double ucs_worker_seconds = 0.0; ///< sum of the UCS runs' own times (worker time), all sessions
   std::size_t packings_generated = 0;    ///< geneses run (all sessions)
   double genesis_seconds = 0.0;          ///< their cost
   double repack_seconds_saved = 0.0;     ///< genesis the cache avoided (re-packing at every run)

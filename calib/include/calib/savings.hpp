@@ -49,6 +49,7 @@ struct MixSavings {
 
 struct PhaseStats {
   std::size_t calibrations = 0, converged = 0, evaluations = 0, max_evaluations = 0, ucs_runs = 0;
+  std::size_t replayed = 0;     ///< calibrations answered entirely from their history files
   double wall_seconds = 0.0;    ///< the phase as the user waited for it
   double cpu_seconds = 0.0;     ///< user + system time of the process during the phase
   [[nodiscard]] double mean_evaluations() const;
@@ -65,7 +66,7 @@ struct SavingsReport {
   std::size_t packings_generated = 0;   ///< geneses run by the campaign
   double genesis_seconds = 0.0;
   double repack_seconds_saved = 0.0;    ///< genesis that re-packing at every UCS run would have added
-  double dem_seconds = 0.0;             ///< sum of evaluation wall times over all calibrations
+  double ucs_worker_seconds = 0.0;      ///< sum of the UCS runs' own times (genesis included), all sessions
   std::size_t ucs_runs = 0;
   double wall_seconds = 0.0;
   double cpu_seconds = 0.0;             ///< user + system time of this process during the campaign
