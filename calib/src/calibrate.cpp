@@ -239,7 +239,8 @@ std::string inputs_json(const CalibrationOptions& o) {
     law.delay_s = 0.0;  // timing only: a resumed test may run without the delay
     j["standin"] = {{"reference_bond_pa", law.reference_bond_pa}, {"reference_peak_pa", law.reference_peak_pa},
                     {"exponent", law.exponent}, {"packing_spread", law.packing_spread},
-                    {"fail_below_pa", law.fail_below_pa}, {"particles", law.particles}};
+                    {"fail_below_pa", law.fail_below_pa}, {"fail_genesis_seed", law.fail_genesis_seed},
+                    {"particles", law.particles}};
   }
   return j.dump();
 }

@@ -349,7 +349,7 @@ std::string savings_markdown(const SavingsReport& rep) {
     md << "| " << name << " | " << s.calibrations << " (" << s.converged << " converged) | " << fmt(s.mean_evaluations(), 2)
        << " | " << s.max_evaluations << " | " << s.ucs_runs << " | "
        << (s.replayed == s.calibrations && s.calibrations > 0
-               ? std::string("from history files")
+               ? std::string("from history files | -")
                : fmt(s.wall_seconds, 1) + " | " + fmt(s.cpu_seconds, 1))
        << " | " << paper << " |\n";
   };

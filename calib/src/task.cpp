@@ -4,14 +4,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <system_error>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "dem/error.hpp"
+#include "dem/io/h5.hpp"
 #include "dem/io/packing_io.hpp"
 #include "dem/random.hpp"
+#include "dem/units.hpp"
 
 namespace calib {
 namespace {
@@ -152,7 +156,8 @@ dem::lab::UniaxialOptions uniaxial_from(const json& j) {
 json standin_json(const StandInLaw& s) {
   return {{"reference_bond_pa", s.reference_bond_pa}, {"reference_peak_pa", s.reference_peak_pa},
           {"exponent", s.exponent},   {"packing_spread", s.packing_spread},
-          {"fail_below_pa", s.fail_below_pa}, {"delay_s", s.delay_s}, {"particles", s.particles}};
+          {"fail_below_pa", s.fail_below_pa}, {"fail_genesis_seed", s.fail_genesis_seed},
+          {"delay_s", s.delay_s}, {"particles", s.particles}};
 }
 
 StandInLaw standin_from(const json& j) {
@@ -162,6 +167,7 @@ StandInLaw standin_from(const json& j) {
   s.exponent = j.at("exponent");
   s.packing_spread = j.at("packing_spread");
   s.fail_below_pa = j.at("fail_below_pa");
+  s.fail_genesis_seed = j.at("fail_genesis_seed");
   s.delay_s = j.at("delay_s");
   s.particles = j.at("particles");
   return s;
@@ -193,7 +199,7 @@ dem::Packing standin_packing(const UcsTask& t) {
     p.radius_m.push_back(r * rng.uniform(0.5, 1.0));
   }
   p.vessel_volume_m3 = p.geometry.volume_m3();
-  for (double ri : p.radius_m) p.solid_volume_m3 += 4.0 / 3.0 * 3.14159265358979323846 * ri * ri * ri;
+  for (double ri : p.radius_m) p.solid_volume_m3 += 4.0 / 3.0 * dem::units::kPi * ri * ri * ri;
   p.porosity = 1.0 - p.solid_volume_m3 / p.vessel_volume_m3;
   p.key = task_packing_key(t);
   return p;
@@ -235,14 +241,40 @@ PackingLookup find_or_make_packing(const UcsTask& t, int threads) {
       }
     }
   }
+  // Genesis is deterministic, so a failure would repeat at every evaluation: it is cached too.
+  const std::filesystem::path failed = file.empty() ? file : std::filesystem::path(file.string() + ".failed");
+  if (!failed.empty()) {
+    std::error_code ec;
+    if (std::filesystem::exists(failed, ec)) {
+      std::ifstream in(failed);
+      std::string why((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      throw dem::RunError(why + " (genesis failed before; remove " + failed.string() + " to retry)");
+    }
+  }
   const auto t0 = Clock::now();
-  if (t.backend == Backend::StandIn) {
-    out.packing = standin_packing(t);
-  } else {
-    dem::GenesisOptions g = t.genesis;
-    g.threads = threads;
-    g.progress = nullptr;
-    out.packing = dem::generate_packing(t.fractions, g);
+  try {
+    if (t.backend == Backend::StandIn) {
+      if (t.standin.fail_genesis_seed != 0 && t.standin.fail_genesis_seed == t.genesis.seed)
+        throw dem::RunError("stand-in: genesis failed (fail_genesis_seed)");
+      out.packing = standin_packing(t);
+    } else {
+      dem::GenesisOptions g = t.genesis;
+      g.threads = threads;
+      g.progress = nullptr;
+      out.packing = dem::generate_packing(t.fractions, g);
+    }
+  } catch (const dem::RunError& e) {
+    if (!failed.empty()) {
+      try {
+        std::filesystem::create_directories(t.cache_dir);
+        dem::h5::AtomicPath marker(failed);
+        { std::ofstream(marker.tmp()) << e.what(); }
+        marker.commit();
+      } catch (const std::exception&) {
+        // not cached: the next evaluation tries again
+      }
+    }
+    throw;
   }
   out.genesis_seconds = seconds_since(t0);
   out.packing.wall_seconds = out.genesis_seconds;

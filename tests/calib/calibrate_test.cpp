@@ -132,6 +132,26 @@ TEST(PackingCache, GeneratesOnceThenReadsTheStoredPacking) {
   EXPECT_EQ(third.peak_stress_pa, first.peak_stress_pa);
 }
 
+TEST(PackingCache, AFailedGenesisIsRecordedAndNotRetried) {
+  // Genesis is deterministic: a packing that failed once fails again, so later evaluations skip it.
+  const fs::path dir = fresh_dir("failed_genesis");
+  calib::LocalExecutor ex(2);
+  auto o = standin_options("Crushed A", dir);
+  o.spec.standin.fail_genesis_seed = 3;
+  o.start = calib::parse_start("20");  // several evaluations
+  const auto r = calib::calibrate(o, ex);
+  EXPECT_TRUE(r.converged) << r.message;
+  ASSERT_GE(r.history.size(), 2u);
+  EXPECT_EQ(r.failed_runs, r.history.size()) << "seed 3 fails at every evaluation, the others carry on";
+  for (const auto& h : r.history) EXPECT_EQ(h.ok_runs(), 4u);
+  EXPECT_NE(r.history[0].messages[2].find("genesis failed (fail_genesis_seed)"), std::string::npos);
+  EXPECT_NE(r.history[1].messages[2].find("genesis failed before"), std::string::npos) << r.history[1].messages[2];
+  bool marker = false;
+  for (const auto& e : fs::directory_iterator(o.spec.cache_dir))
+    marker = marker || e.path().extension() == ".failed";
+  EXPECT_TRUE(marker);
+}
+
 TEST(Record, AveragesTheSuccessfulRunsAndKeepsTheFailures) {
   std::vector<calib::UcsOutcome> runs(3);
   runs[0].ok = true;

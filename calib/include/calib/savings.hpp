@@ -85,7 +85,8 @@ struct SavingsReport {
 /// One row per mix: evaluations, UCS runs, wall time (warm, cold mean/max, refit), sigma_pb.
 [[nodiscard]] std::string savings_csv(const SavingsReport& report);
 /// Table 2 in the format of datasets/no_fines_concrete.csv, with our calibrated sigma_pb in
-/// pb_strength_mpa (extra columns: the paper's value, the simulated strength, the error).
+/// pb_strength_mpa; extra columns paper_pb_strength_mpa, simulated_mpa, rel_error, converged,
+/// evaluations (exclude them from `demcal estimator discover` with --exclude).
 [[nodiscard]] std::string table2_csv(const SavingsReport& report);
 /// Writes report.md, savings.csv, table2_dem.csv, estimator_dem.json (the refitted parameters,
 /// usable with `demcal calibrate --estimator-params`) and convergence.png into `dir` (atomically,

@@ -9,6 +9,8 @@
 /// Packing reuse: the genesis of a packing depends only on the grading and GenesisOptions (not on
 /// bond strengths or density), so run_ucs_task() looks the packing up in `cache_dir` by
 /// dem::packing_key() and generates and stores it only when it is missing (dem::io::packing_io).
+/// A genesis that fails (dem::RunError) is recorded next to it (`<file>.failed`, the message) and
+/// not retried by later runs: genesis is deterministic, so it would fail again.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -44,6 +46,7 @@ struct StandInLaw {
   double exponent = 0.92;            ///< d ln(peak) / d ln(sigma_pb), > 0
   double packing_spread = 0.04;      ///< half-width of the per-packing factor, in [0, 0.5]
   double fail_below_pa = 0.0;        ///< runs with sigma_pb below this report ok = false (failure tests)
+  std::uint64_t fail_genesis_seed = 0;  ///< this packing seed's genesis fails (RunError); 0: none
   double delay_s = 0.0;              ///< sleep per run (interruption tests), >= 0
   int particles = 16;                ///< size of the synthetic packing, >= 1
   [[nodiscard]] std::vector<std::string> validate() const;
