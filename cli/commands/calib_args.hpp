@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <thread>
 
@@ -29,6 +30,8 @@ struct CalibArgs {
   std::string cache_dir;
   int threads = 0;
   double standin_delay_s = 0.0;
+  double sdev_fraction = 0.0;     ///< bond strength sdev / mean (seed 001), tensile and cohesion
+  std::uint64_t first_seed = 1;   ///< packing (and bond-draw) seeds first_seed .. first_seed + seeds - 1
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--seeds", seeds, "random packings per evaluation (seed 000: 5)")->check(CLI::Range(1, 1000));
@@ -47,6 +50,9 @@ struct CalibArgs {
                     "seed 000 Table 3");
     cmd->add_option("--cache-dir", cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
     cmd->add_option("--threads", threads, "UCS runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
+    cmd->add_option("--sdev-fraction", sdev_fraction,
+                    "bond strength standard deviation / mean, tensile and cohesion (seed 001; default 0)");
+    cmd->add_option("--first-seed", first_seed, "first packing seed: seeds N .. N + K - 1 (default 1)");
     cmd->add_option("--standin-delay-s", standin_delay_s, "seconds per stand-in run (to demonstrate interruption)")
         ->check(CLI::Range(0.0, 60.0));
   }
@@ -57,7 +63,12 @@ struct CalibArgs {
     if (!(std::isfinite(tol) && tol > 0.0 && tol < 0.5)) throw dem::InputError("--tol " + std::to_string(tol) + ": must be in (0, 0.5)");
     if (!(std::isfinite(size_mm) && size_mm > 0.0)) throw dem::InputError("--size-mm must be > 0");
     if (particles != 0.0 && !(std::isfinite(particles) && particles >= 2.0)) throw dem::InputError("--particles must be >= 2");
+    if (!(std::isfinite(sdev_fraction) && sdev_fraction >= 0.0 && sdev_fraction <= 2.0))
+      throw dem::InputError("--sdev-fraction " + std::to_string(sdev_fraction) + ": must be in [0, 2]");
+    if (first_seed < 1) throw dem::InputError("--first-seed must be >= 1");
     o.spec.seeds = seeds;
+    o.spec.first_seed = first_seed;
+    o.spec.material.bond.tensile_sdev_fraction = o.spec.material.bond.cohesion_sdev_fraction = sdev_fraction;
     o.spec.genesis.resolution = *dem::parse_resolution(resolution);
     o.spec.genesis.geometry.width_m = o.spec.genesis.geometry.height_m = size_mm * dem::units::kMillimetre;
     if (particles > 0.0) o.spec.genesis.target_particles = particles;

@@ -138,6 +138,8 @@ int run_calibrate(const CalibrateArgs& a) {
                 {"new_evaluations", r.new_evaluations},
                 {"replayed_evaluations", r.replayed_evaluations},
                 {"seeds", r.seeds},
+                {"first_seed", o.spec.first_seed},
+                {"bond_sdev_fraction", o.spec.material.bond.tensile_sdev_fraction},
                 {"method", std::string(calib::to_string(r.method))},
                 {"start", calib::to_string(r.start)},
                 {"start_pb_strength_mpa", r.start_pb_strength_pa / kMPa},
