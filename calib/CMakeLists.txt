@@ -1,5 +1,6 @@
 # dem::calib — per-mix bond-strength calibration (issue 4): UCS tasks and the executor, the search
-# (the only target that links NLopt), history files, the savings campaign and its report.
+# (the only target that links NLopt), history files, the savings campaign and its report; the
+# virtual-laboratory studies (issue 6: sweep, one-at-a-time sensitivity, resolution convergence) in study/.
 add_library(demcal_calib
   src/task.cpp
   src/executor.cpp
@@ -8,6 +9,12 @@ add_library(demcal_calib
   src/calibrate.cpp
   src/history.cpp
   src/savings.cpp
+  src/study/parameter.cpp
+  src/study/runs.cpp
+  src/study/output.cpp
+  src/study/sweep.cpp
+  src/study/sensitivity.cpp
+  src/study/convergence.cpp
 )
 add_library(dem::calib ALIAS demcal_calib)
 target_include_directories(demcal_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,5 +6,8 @@ add_executable(demcal
   commands/discover.cpp
   commands/calibrate.cpp
   commands/savings.cpp
+  commands/sweep.cpp
+  commands/sensitivity.cpp
+  commands/convergence.cpp
 )
 target_link_libraries(demcal PRIVATE dem::util dem::core dem::io dem::estimator dem::plot dem::calib CLI11::CLI11 nlohmann_json::nlohmann_json demcal_warnings)

@@ -370,6 +370,7 @@ UcsOutcome run_ucs_task(const UcsTask& t, int threads) noexcept {
       out.peak_found = r.peak_found;
       out.strain_at_peak = r.strain_at_peak;
       out.young_modulus_pa = r.young_modulus_pa;
+      out.poisson_ratio = r.poisson_ratio;
       out.particles = r.particles;
       out.bonds = r.bonds;
       out.broken_tension = r.broken_tension;
@@ -429,6 +430,7 @@ std::string to_json(const UcsOutcome& o) {
                {"peak_found", o.peak_found},
                {"strain_at_peak", o.strain_at_peak},
                {"young_modulus_pa", o.young_modulus_pa},
+               {"poisson_ratio", o.poisson_ratio},
                {"particles", o.particles},
                {"bonds", o.bonds},
                {"broken_tension", o.broken_tension},
@@ -452,6 +454,7 @@ UcsOutcome outcome_from_json(std::string_view text) {
     o.peak_found = j.at("peak_found");
     o.strain_at_peak = j.at("strain_at_peak");
     o.young_modulus_pa = j.at("young_modulus_pa");
+    o.poisson_ratio = j.at("poisson_ratio");
     o.particles = j.at("particles");
     o.bonds = j.at("bonds");
     o.broken_tension = j.at("broken_tension");

@@ -78,6 +78,7 @@ struct UcsOutcome {
   bool peak_found = false;             ///< stopped after a clear peak (not at max strain)
   double strain_at_peak = 0.0;
   double young_modulus_pa = 0.0;
+  double poisson_ratio = 0.0;          ///< lateral / axial strain slope (dem::lab::UniaxialResult)
   std::size_t particles = 0, bonds = 0, broken_tension = 0, broken_shear = 0;
   std::uint64_t steps = 0;
   std::string packing_key;

@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: MIT
+#include "calib/study/output.hpp"
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <memory>
+#include <span>
+
+#include "dem/error.hpp"
+#include "dem/io/h5.hpp"
+
+namespace calib::study {
+namespace {
+
+namespace h5 = dem::h5;
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string quoted(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return q + "\"";
+}
+
+void write_text(const std::filesystem::path& tmp, const std::filesystem::path& target, const std::string& text) {
+  std::ofstream f(tmp, std::ios::binary);
+  if (!f) throw dem::InputError(target.string() + ": cannot write");
+  f << text;
+  f.close();
+  if (!f) throw dem::InputError(target.string() + ": write failed");
+}
+
+}  // namespace
+
+void StudyFiles::check_writable() const {
+  for (const auto* p : {&csv, &h5, &png, &extra_csv})
+    if (!p->empty()) { const h5::AtomicPath probe(*p); }
+}
+
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "nan";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+std::string CsvText::render() const {
+  std::string s;
+  auto line = [&](const std::vector<std::string>& r) {
+    for (std::size_t c = 0; c < r.size(); ++c) s += (c ? "," : "") + quoted(r[c]);
+    s += '\n';
+  };
+  line(header);
+  for (const auto& r : rows) line(r);
+  return s;
+}
+
+void write_study_files(const StudyFiles& files, const StudyOutput& out) {
+  std::vector<std::unique_ptr<h5::AtomicPath>> staged;
+  if (!files.csv.empty()) {
+    staged.push_back(std::make_unique<h5::AtomicPath>(files.csv));
+    write_text(staged.back()->tmp(), files.csv, out.table.render());
+  }
+  if (!files.extra_csv.empty()) {
+    staged.push_back(std::make_unique<h5::AtomicPath>(files.extra_csv));
+    write_text(staged.back()->tmp(), files.extra_csv, out.extra.render());
+  }
+  if (!files.h5.empty() && out.write_h5) {
+    staged.push_back(std::make_unique<h5::AtomicPath>(files.h5));
+    h5::Handle f = h5::create_file(staged.back()->tmp());
+    out.write_h5(f.id());
+  }
+  if (!files.png.empty() && out.write_png) {
+    staged.push_back(std::make_unique<h5::AtomicPath>(files.png));
+    out.write_png(staged.back()->tmp());
+  }
+  for (auto& s : staged) s->commit();
+}
+
+void write_study_root(hid_t root, const std::string& schema, const std::string& command_line, const StudyBase& b) {
+  h5::write_attr(root, "schema", schema);
+  h5::write_attr(root, "git_revision", DEMCAL_GIT_REV);
+  h5::write_attr(root, "created_utc", utc_now());
+  h5::write_attr(root, "command_line", command_line);
+  h5::write_attr(root, "mix", b.mix.name);
+  h5::write_attr(root, "bulk_density_kg_m3", b.mix.density_kg_m3);
+  h5::write_attr(root, "seeds", static_cast<std::int64_t>(b.seeds));
+  h5::write_attr(root, "first_seed", static_cast<std::int64_t>(b.first_seed));
+  h5::write_attr(root, "shape", std::string(dem::to_string(b.genesis.geometry.shape)));
+  h5::write_attr(root, "width_m", b.genesis.geometry.width_m);
+  h5::write_attr(root, "height_m", b.genesis.geometry.height_m);
+  h5::write_attr(root, "resolution", std::string(dem::to_string(b.genesis.resolution)));
+  h5::write_attr(root, "target_particles", b.genesis.target_particles.value_or(0.0));
+  h5::write_attr(root, "strain_rate_per_s", b.uniaxial.strain_rate_per_s);
+}
+
+void write_material_attrs(hid_t g, const dem::MaterialParams& m) {
+  using h5::write_attr;
+  write_attr(g, "contact_effective_modulus_pa", m.contact.effective_modulus_pa);
+  write_attr(g, "contact_stiffness_ratio", m.contact.stiffness_ratio);
+  write_attr(g, "contact_friction", m.contact.friction);
+  write_attr(g, "bond_radius_multiplier", m.bond.radius_multiplier);
+  write_attr(g, "bond_effective_modulus_pa", m.bond.effective_modulus_pa);
+  write_attr(g, "bond_stiffness_ratio", m.bond.stiffness_ratio);
+  write_attr(g, "bond_moment_factor", m.bond.moment_factor);
+  write_attr(g, "bond_tensile_strength_pa", m.bond.tensile_strength_pa);
+  write_attr(g, "bond_tensile_sdev_fraction", m.bond.tensile_sdev_fraction);
+  write_attr(g, "bond_cohesion_pa", m.bond.cohesion_pa);
+  write_attr(g, "bond_cohesion_sdev_fraction", m.bond.cohesion_sdev_fraction);
+  write_attr(g, "bond_friction_angle_rad", m.bond.friction_angle_rad);
+  write_attr(g, "wall_modulus_pa", m.wall.modulus_pa);
+  write_attr(g, "wall_friction", m.wall.friction);
+  write_attr(g, "local_damping", m.local_damping);
+}
+
+void write_runs_group(hid_t root, const std::vector<UcsTask>& tasks, const std::vector<UcsOutcome>& runs,
+                      const std::vector<std::size_t>& point) {
+  h5::Handle g = h5::create_group(root, "runs");
+  const hid_t id = g.id();
+  const std::size_t n = runs.size();
+  std::vector<std::int64_t> pt(n), seed(n), ok(n), particles(n), bonds(n), bt(n), bs(n), steps(n), cached(n);
+  std::vector<double> peak(n), strain(n), modulus(n), nu(n), gen(n), ucs(n), wall(n);
+  std::vector<std::string> message(n), key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& r = runs[i];
+    pt[i] = static_cast<std::int64_t>(point[i]);
+    seed[i] = static_cast<std::int64_t>(tasks[i].genesis.seed);
+    ok[i] = r.ok ? 1 : 0;
+    particles[i] = static_cast<std::int64_t>(r.particles);
+    bonds[i] = static_cast<std::int64_t>(r.bonds);
+    bt[i] = static_cast<std::int64_t>(r.broken_tension);
+    bs[i] = static_cast<std::int64_t>(r.broken_shear);
+    steps[i] = static_cast<std::int64_t>(r.steps);
+    cached[i] = r.packing_from_cache ? 1 : 0;
+    peak[i] = r.peak_stress_pa;
+    strain[i] = r.strain_at_peak;
+    modulus[i] = r.young_modulus_pa;
+    nu[i] = r.poisson_ratio;
+    gen[i] = r.genesis_seconds;
+    ucs[i] = r.ucs_seconds;
+    wall[i] = r.wall_seconds;
+    message[i] = r.message;
+    key[i] = r.packing_key;
+  }
+  using I = std::span<const std::int64_t>;
+  using D = std::span<const double>;
+  h5::write_vector(id, "point", I(pt), "");
+  h5::write_vector(id, "seed", I(seed), "");
+  h5::write_vector(id, "ok", I(ok), "");
+  h5::write_vector(id, "peak_stress_pa", D(peak), "Pa");
+  h5::write_vector(id, "strain_at_peak", D(strain), "");
+  h5::write_vector(id, "young_modulus_pa", D(modulus), "Pa");
+  h5::write_vector(id, "poisson_ratio", D(nu), "");
+  h5::write_vector(id, "particles", I(particles), "");
+  h5::write_vector(id, "bonds", I(bonds), "");
+  h5::write_vector(id, "broken_tension", I(bt), "");
+  h5::write_vector(id, "broken_shear", I(bs), "");
+  h5::write_vector(id, "steps", I(steps), "");
+  h5::write_vector(id, "packing_from_cache", I(cached), "");
+  h5::write_vector(id, "genesis_seconds", D(gen), "s");
+  h5::write_vector(id, "ucs_seconds", D(ucs), "s");
+  h5::write_vector(id, "wall_seconds", D(wall), "s");
+  h5::write_strings(id, "message", message);
+  h5::write_strings(id, "packing_key", key);
+}
+
+}  // namespace calib::study
