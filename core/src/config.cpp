@@ -89,14 +89,18 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
   if (auto s = r.number(root, "", "seed", 0, 9.0e15)) c.seed = static_cast<std::uint64_t>(*s);
   GenesisOptions& g = c.genesis;
   if (const auto* t = r.section(root, "specimen")) {
-    r.check_keys(*t, "specimen.", {"shape", "width_mm", "height_mm", "resolution", "target_particles", "cutoff_mm"});
+    r.check_keys(*t, "specimen.", {"shape", "width_mm", "height_mm", "depth_mm", "void_count", "void_diameter_mm",
+                                   "resolution", "target_particles", "cutoff_mm"});
     if (auto s = r.text(*t, "specimen.", "shape")) {
-      if (*s == "cube") g.geometry.shape = Shape::Cube;
-      else if (*s == "cylinder") g.geometry.shape = Shape::Cylinder;
-      else r.fail(*t->get("shape"), "specimen.shape", "expected \"cube\" or \"cylinder\"");
+      const auto shape = parse_shape(*s);
+      if (!shape) r.fail(*t->get("shape"), "specimen.shape", "expected \"cube\", \"cylinder\", \"prism\" or \"hollow-block\"");
+      g.geometry.shape = *shape;
     }
     set(g.geometry.width_m, r.number(*t, "specimen.", "width_mm", 0, 1e4, true), units::kMillimetre);
     set(g.geometry.height_m, r.number(*t, "specimen.", "height_mm", 0, 1e4, true), units::kMillimetre);
+    set(g.geometry.depth_m, r.number(*t, "specimen.", "depth_mm", 0, 1e4, true), units::kMillimetre);
+    if (auto v = r.number(*t, "specimen.", "void_count", 1, 3)) g.geometry.void_count = static_cast<int>(*v);
+    set(g.geometry.void_diameter_m, r.number(*t, "specimen.", "void_diameter_mm", 0, 1e4, true), units::kMillimetre);
     if (auto s = r.text(*t, "specimen.", "resolution")) {
       const auto res = parse_resolution(*s);
       if (!res) r.fail(*t->get("resolution"), "specimen.resolution", "expected coarse|normal|fine");
@@ -107,12 +111,13 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
   }
   if (const auto* t = r.section(root, "genesis")) {
     r.check_keys(*t, "genesis.", {"target_porosity", "isotropic_stress_mpa", "bond_gap_ratio", "min_coordination",
-                                  "max_size_ratio"});
+                                  "max_size_ratio", "equilibrium_ratio"});
     set(g.target_porosity, r.number(*t, "genesis.", "target_porosity", 0.2, 0.7));
     set(g.isotropic_stress_pa, r.number(*t, "genesis.", "isotropic_stress_mpa", 0, 100, true), units::kMPa);
     set(g.bond_gap_ratio, r.number(*t, "genesis.", "bond_gap_ratio", 0, 1));
     set(g.min_coordination, r.number(*t, "genesis.", "min_coordination", 0, 12));
     set(g.max_size_ratio, r.number(*t, "genesis.", "max_size_ratio", 1, 100, true));
+    set(g.equilibrium_ratio, r.number(*t, "genesis.", "equilibrium_ratio", 0, 1, true));
   }
   MaterialParams& m = c.material;
   if (const auto* t = r.section(root, "contact")) {

@@ -30,12 +30,27 @@ struct Vessel {
   std::vector<std::size_t> wall_ids;
 };
 
+bool is_box(Shape shape) { return shape != Shape::Cylinder; }  // six planes (+ voids)
+
+// Cross-section of the void walls (walls 6.. of a box vessel).
+double void_area(const System& s) {
+  double a = 0.0;
+  for (std::size_t w = 6; w < s.walls.size(); ++w) a += units::kPi * s.walls[w].radius_m * s.walls[w].radius_m;
+  return a;
+}
+
 double volume_of(const System& s, const SpecimenGeometry& g) {
   if (g.shape == Shape::Cube) {
     const double wx = s.walls[1].point_m.x - s.walls[0].point_m.x;
     const double wy = s.walls[3].point_m.y - s.walls[2].point_m.y;
     const double h = s.walls[5].point_m.z - s.walls[4].point_m.z;
     return wx * wy * h;
+  }
+  if (is_box(g.shape)) {
+    const double wx = s.walls[1].point_m.x - s.walls[0].point_m.x;
+    const double wy = s.walls[3].point_m.y - s.walls[2].point_m.y;
+    const double h = s.walls[5].point_m.z - s.walls[4].point_m.z;
+    return (wx * wy - void_area(s)) * h;
   }
   const double h = s.walls[2].point_m.z - s.walls[1].point_m.z;
   return units::kPi * s.walls[0].radius_m * s.walls[0].radius_m * h;
@@ -50,6 +65,14 @@ void update_areas(System& s, const SpecimenGeometry& g) {
     s.walls[0].loaded_area_m2 = s.walls[1].loaded_area_m2 = wy * h;
     s.walls[2].loaded_area_m2 = s.walls[3].loaded_area_m2 = wx * h;
     s.walls[4].loaded_area_m2 = s.walls[5].loaded_area_m2 = wx * wy;
+  } else if (is_box(g.shape)) {
+    const double wx = s.walls[1].point_m.x - s.walls[0].point_m.x;
+    const double wy = s.walls[3].point_m.y - s.walls[2].point_m.y;
+    const double h = s.walls[5].point_m.z - s.walls[4].point_m.z;
+    s.walls[0].loaded_area_m2 = s.walls[1].loaded_area_m2 = wy * h;
+    s.walls[2].loaded_area_m2 = s.walls[3].loaded_area_m2 = wx * h;
+    s.walls[4].loaded_area_m2 = s.walls[5].loaded_area_m2 = wx * wy - void_area(s);
+    for (std::size_t w = 6; w < s.walls.size(); ++w) s.walls[w].loaded_area_m2 = 2.0 * units::kPi * s.walls[w].radius_m * h;
   } else {
     const double r = s.walls[0].radius_m;
     const double h = s.walls[2].point_m.z - s.walls[1].point_m.z;
@@ -73,6 +96,22 @@ void add_vessel(System& s, const SpecimenGeometry& g) {
     plane({0, w, 0}, {0, -1, 0});
     plane({0, 0, 0}, {0, 0, 1});
     plane({0, 0, h}, {0, 0, -1});
+  } else if (is_box(g.shape)) {
+    const double d = g.depth_m;
+    plane({0, 0, 0}, {1, 0, 0});
+    plane({w, 0, 0}, {-1, 0, 0});
+    plane({0, 0, 0}, {0, 1, 0});
+    plane({0, d, 0}, {0, -1, 0});
+    plane({0, 0, 0}, {0, 0, 1});
+    plane({0, 0, h}, {0, 0, -1});
+    for (const VoidCylinder& v : g.voids()) {  // the void's mantle, particles outside it
+      Wall c;
+      c.shape = WallShape::CylinderOutside;
+      c.point_m = {v.x_m, v.y_m, 0};
+      c.normal = {0, 0, 1};
+      c.radius_m = v.radius_m;
+      s.walls.push_back(c);
+    }
   } else {
     Wall c;
     c.shape = WallShape::CylinderInside;
@@ -143,7 +182,21 @@ std::string_view to_string(Resolution r) {
   return "?";
 }
 
-std::string_view to_string(Shape s) { return s == Shape::Cube ? "cube" : "cylinder"; }
+std::string_view to_string(Shape s) {
+  switch (s) {
+    case Shape::Cube: return "cube";
+    case Shape::Cylinder: return "cylinder";
+    case Shape::Prism: return "prism";
+    case Shape::HollowBlock: return "hollow-block";
+  }
+  return "?";
+}
+
+std::optional<Shape> parse_shape(std::string_view s) {
+  for (Shape k : {Shape::Cube, Shape::Cylinder, Shape::Prism, Shape::HollowBlock})
+    if (s == to_string(k)) return k;
+  return std::nullopt;
+}
 
 double target_particles_150mm_cube(Resolution r) {
   switch (r) {
@@ -156,8 +209,60 @@ double target_particles_150mm_cube(Resolution r) {
 
 double SpecimenGeometry::volume_m3() const { return cross_section_m2() * height_m; }
 
+double SpecimenGeometry::gross_cross_section_m2() const {
+  switch (shape) {
+    case Shape::Cube: return width_m * width_m;
+    case Shape::Cylinder: return 0.25 * units::kPi * width_m * width_m;
+    case Shape::Prism:
+    case Shape::HollowBlock: return width_m * depth_m;
+  }
+  return 0.0;
+}
+
 double SpecimenGeometry::cross_section_m2() const {
-  return shape == Shape::Cube ? width_m * width_m : 0.25 * units::kPi * width_m * width_m;
+  double a = gross_cross_section_m2();
+  for (const VoidCylinder& v : voids()) a -= units::kPi * v.radius_m * v.radius_m;
+  return a;
+}
+
+std::vector<VoidCylinder> SpecimenGeometry::voids() const {
+  std::vector<VoidCylinder> v;
+  if (shape != Shape::HollowBlock || void_count < 1) return v;
+  const int n = void_count;
+  const double d = void_diameter_m;
+  const double web = (width_m - n * d) / (n + 1);
+  for (int k = 0; k < n; ++k) v.push_back({web * (k + 1) + d * (k + 0.5), 0.5 * depth_m, 0.5 * d});
+  return v;
+}
+
+double SpecimenGeometry::thinnest_wall_m() const {
+  switch (shape) {
+    case Shape::Cube:
+    case Shape::Cylinder: return std::min(width_m, height_m);
+    case Shape::Prism: return std::min({width_m, depth_m, height_m});
+    case Shape::HollowBlock:
+      return std::min((width_m - void_count * void_diameter_m) / (void_count + 1), 0.5 * (depth_m - void_diameter_m));
+  }
+  return 0.0;
+}
+
+std::vector<std::string> SpecimenGeometry::validate() const {
+  std::vector<std::string> e;
+  auto positive = [&](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) e.push_back(std::string("specimen.") + name + " = " + std::to_string(v) + " must be > 0");
+  };
+  positive(width_m, "width_m");
+  positive(height_m, "height_m");
+  if (shape == Shape::Prism || shape == Shape::HollowBlock) positive(depth_m, "depth_m");
+  if (shape == Shape::HollowBlock) {
+    if (void_count < 1 || void_count > 3)
+      e.push_back("specimen.void_count = " + std::to_string(void_count) + " outside [1, 3]");
+    positive(void_diameter_m, "void_diameter_m");
+    if (e.empty() && !(thinnest_wall_m() > 0.0))
+      e.push_back("specimen.void_diameter_m = " + std::to_string(void_diameter_m) + ": " + std::to_string(void_count) +
+                  " voids leave no wall in a " + std::to_string(width_m) + " x " + std::to_string(depth_m) + " m block");
+  }
+  return e;
 }
 
 std::string packing_key(const std::vector<SieveFraction>& fractions, const GenesisOptions& o) {
@@ -169,6 +274,10 @@ std::string packing_key(const std::vector<SieveFraction>& fractions, const Genes
     << '|' << o.equilibrium_ratio << '|' << o.min_coordination << '|' << o.bond_gap_ratio << '|'
     << o.contact.effective_modulus_pa << '|' << o.contact.stiffness_ratio << '|' << o.seed;
   for (const auto& f : fractions) s << '|' << f.lower_m << ',' << f.upper_m << ',' << f.mass_percent;
+  // Appended for the newer shapes only, so that the keys of cube and cylinder packings are unchanged.
+  if (o.geometry.shape == Shape::Prism || o.geometry.shape == Shape::HollowBlock) s << "|depth=" << o.geometry.depth_m;
+  if (o.geometry.shape == Shape::HollowBlock)
+    s << "|voids=" << o.geometry.void_count << ',' << o.geometry.void_diameter_m;
   const std::string text = s.str();
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(stream_id(text)));
@@ -183,6 +292,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   const auto t0 = std::chrono::steady_clock::now();
   const SpecimenGeometry& g = opt.geometry;
   if (!(g.width_m > 0.0) || !(g.height_m > 0.0)) throw InputError("genesis: specimen size must be > 0");
+  if (auto e = g.validate(); !e.empty()) throw InputError("genesis: " + e.front());
   if (!(opt.target_porosity > 0.2 && opt.target_porosity < 0.7))
     throw InputError("genesis: target porosity " + std::to_string(opt.target_porosity) + " outside (0.2, 0.7)");
   if (!(opt.isotropic_stress_pa > 0.0)) throw InputError("genesis: isotropic stress must be > 0");
@@ -211,7 +321,8 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   const double scale = std::cbrt(solid / vsum);
   for (auto& r : radius) r *= scale;
   double rmax = *std::max_element(radius.begin(), radius.end());
-  if (2.0 * rmax > 0.5 * std::min(g.width_m, g.height_m))
+  if (2.0 * rmax > 0.5 * std::min(g.width_m, g.height_m) ||
+      (is_box(g.shape) && g.shape != Shape::Cube && 2.0 * rmax > std::min(0.5 * g.depth_m, g.thinnest_wall_m())))
     throw InputError("genesis: the largest particle (" + std::to_string(2e3 * rmax) +
                      " mm) is too big for the specimen; use a finer resolution");
 
@@ -248,13 +359,14 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
         }
     return false;
   };
+  const std::vector<VoidCylinder> voids = g.voids();
   for (std::size_t i = 0; i < count; ++i) {
     const double r = radius[i];
     Vec3 x;
     for (int attempt = 0; attempt < 200; ++attempt) {
       if (g.shape == Shape::Cube) {
         x = {rng.uniform(r, g.width_m - r), rng.uniform(r, g.width_m - r), rng.uniform(r, g.height_m - r)};
-      } else {
+      } else if (g.shape == Shape::Cylinder) {
         const double R = 0.5 * g.width_m - r;
         double px, py;
         do {
@@ -262,6 +374,16 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
           py = rng.uniform(-R, R);
         } while (px * px + py * py > R * R);
         x = {0.5 * g.width_m + px, 0.5 * g.width_m + py, rng.uniform(r, g.height_m - r)};
+      } else {  // prism or hollow block: the box, outside every void
+        bool in_void;
+        do {
+          x = {rng.uniform(r, g.width_m - r), rng.uniform(r, g.depth_m - r), rng.uniform(r, g.height_m - r)};
+          in_void = false;
+          for (const VoidCylinder& v : voids) {
+            const double c = v.radius_m + r;
+            if ((x.x - v.x_m) * (x.x - v.x_m) + (x.y - v.y_m) * (x.y - v.y_m) < c * c) in_void = true;
+          }
+        } while (in_void);
       }
       if (!overlaps(x, 0.5 * r)) break;
     }
@@ -372,7 +494,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   p.steps = s.steps;
   p.isotropic_stress_pa = mean_wall_stress(s);
   p.unbalanced_force_ratio = final_ubf;
-  if (g.shape == Shape::Cube) {
+  if (is_box(g.shape)) {
     p.box_min_m = {s.walls[0].point_m.x, s.walls[2].point_m.y, s.walls[4].point_m.z};
     p.box_max_m = {s.walls[1].point_m.x, s.walls[3].point_m.y, s.walls[5].point_m.z};
   } else {

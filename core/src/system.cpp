@@ -301,7 +301,9 @@ void System::compute_walls() {
       Vec3 torque{};
       if (mu > 0.0) {
         // Velocity of the particle's contact point relative to the wall, in the contact plane.
-        Vec3 vw = wall.shape == WallShape::Plane ? wall.velocity_mps : n * (-wall.radial_velocity_mps);
+        const Vec3 vw = wall.shape == WallShape::Plane            ? wall.velocity_mps
+                        : wall.shape == WallShape::CylinderInside ? n * (-wall.radial_velocity_mps)
+                                                                  : wall.velocity_mps + n * wall.radial_velocity_mps;
         const Vec3 lever = n * (-(r - 0.5 * overlap));
         const Vec3 vc = p.velocity_mps[i] + cross(p.angular_velocity_radps[i], lever) - vw;
         const Vec3 vt = vc - n * dot(vc, n);
@@ -411,8 +413,10 @@ bool System::step() {
       speed = std::clamp(speed, -w.servo_max_speed_mps, w.servo_max_speed_mps);
       if (w.shape == WallShape::Plane) {
         w.velocity_mps = w.normal * (-speed);
-      } else {
+      } else if (w.shape == WallShape::CylinderInside) {
         w.radial_velocity_mps = speed;
+      } else {
+        w.radial_velocity_mps = -speed;  // outside of a cylinder: moving away means shrinking
       }
     }
     w.point_m += w.velocity_mps * dt_s;

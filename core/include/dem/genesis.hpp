@@ -18,22 +18,47 @@
 
 namespace dem {
 
-enum class Shape { Cube, Cylinder };
+/// Cube: width x width x height. Cylinder: diameter width, height. Prism: width (x) x depth (y) x
+/// height (z), three different sides (a beam lies along x). HollowBlock: a prism with `void_count`
+/// vertical cylindrical voids along x (see SpecimenGeometry::voids).
+enum class Shape { Cube, Cylinder, Prism, HollowBlock };
 /// Particle-count levels for a 150 mm cube (other sizes keep the same particles per volume).
 enum class Resolution { Coarse, Normal, Fine };
 
 [[nodiscard]] std::optional<Resolution> parse_resolution(std::string_view s);  ///< coarse|normal|fine
 [[nodiscard]] std::string_view to_string(Resolution r);
-[[nodiscard]] std::string_view to_string(Shape s);
+[[nodiscard]] std::string_view to_string(Shape s);  ///< cube|cylinder|prism|hollow-block
+[[nodiscard]] std::optional<Shape> parse_shape(std::string_view s);  ///< inverse of to_string
 /// Target particle count of a level for the 150 mm cube: 2,000 / 20,000 / 100,000.
 [[nodiscard]] double target_particles_150mm_cube(Resolution r);
 
+/// A vertical cylindrical void of a hollow block (axis along z through (x, y)).
+struct VoidCylinder {
+  double x_m = 0.0, y_m = 0.0, radius_m = 0.0;
+};
+
 struct SpecimenGeometry {
   Shape shape = Shape::Cube;
-  double width_m = 0.150;   ///< cube edge or cylinder diameter
-  double height_m = 0.150;
+  double width_m = 0.150;   ///< cube edge, cylinder diameter, prism/block side along x
+  double height_m = 0.150;  ///< along z (the loading axis of a compression test)
+  double depth_m = 0.150;   ///< prism/block side along y (ignored by cube and cylinder)
+  int void_count = 2;       ///< hollow block: number of voids, 1-3 (ignored by the other shapes)
+  double void_diameter_m = 0.056;  ///< hollow block: void diameter
+  /// Net volume (voids excluded).
   [[nodiscard]] double volume_m3() const;
+  /// Net horizontal cross-section (voids excluded; = gross except for the hollow block).
   [[nodiscard]] double cross_section_m2() const;
+  /// Gross horizontal cross-section (outer outline).
+  [[nodiscard]] double gross_cross_section_m2() const;
+  /// Hollow block voids, in the vessel frame [0, width] x [0, depth]: centres on y = depth/2, spaced
+  /// along x so that the end walls and the webs between voids are all (width - n d) / (n + 1) thick.
+  /// Empty for the other shapes.
+  [[nodiscard]] std::vector<VoidCylinder> voids() const;
+  /// Thinnest solid wall of the hollow block (web along x or face shell along y); for the other
+  /// shapes the smallest outer dimension.
+  [[nodiscard]] double thinnest_wall_m() const;
+  /// Every problem with the dimensions, naming the field (empty = valid).
+  [[nodiscard]] std::vector<std::string> validate() const;
 };
 
 struct GenesisOptions {
@@ -57,7 +82,8 @@ struct GenesisOptions {
 /// An unbonded, relaxed packing inside its vessel (the object cached between calibration runs).
 struct Packing {
   SpecimenGeometry geometry;       ///< nominal
-  Vec3 box_min_m, box_max_m;       ///< vessel after servo (cube); cylinder: radius in box_max_m.x
+  Vec3 box_min_m, box_max_m;       ///< vessel (cube, prism, hollow block); cylinder: axis point in
+                                   ///< box_min_m, radius in box_max_m.x
   std::vector<Vec3> position_m;
   std::vector<double> radius_m;
   double vessel_volume_m3 = 0.0;   ///< at the end of genesis

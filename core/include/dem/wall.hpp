@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Rigid walls: infinite planes (normal pointing into the specimen) and the inside of a vertical
-/// cylinder. A wall is velocity-controlled, or servo-controlled to a target normal stress.
+/// Rigid walls: infinite planes (normal pointing into the specimen), the inside of a cylinder (a
+/// vessel) and the outside of a cylinder (a void of a hollow block, a roller of a bending test). A
+/// wall is velocity-controlled, or servo-controlled to a target normal stress.
 #include <cstdint>
 #include <vector>
 
@@ -9,7 +10,9 @@
 
 namespace dem {
 
-enum class WallShape : std::uint8_t { Plane, CylinderInside };
+/// CylinderInside: particles inside the radius; CylinderOutside: particles outside it (infinite
+/// along the axis in both cases).
+enum class WallShape : std::uint8_t { Plane, CylinderInside, CylinderOutside };
 enum class WallControl : std::uint8_t { Velocity, Servo };
 
 struct Wall {
@@ -17,7 +20,7 @@ struct Wall {
   Vec3 point_m;            ///< plane: a point on it; cylinder: a point on the axis
   Vec3 normal;             ///< plane: unit normal into the specimen; cylinder: unit axis
   double radius_m = 0.0;   ///< cylinder radius
-  Vec3 velocity_mps;       ///< plane translation velocity
+  Vec3 velocity_mps;       ///< translation velocity (plane; cylinder: of its axis)
   double radial_velocity_mps = 0.0;  ///< cylinder radius rate
   WallControl control = WallControl::Velocity;
   double servo_target_stress_pa = 0.0;  ///< compressive positive
@@ -42,6 +45,10 @@ inline double wall_distance(const Wall& w, const Vec3& x, Vec3& n_into) {
   const Vec3 rel = x - w.point_m;
   const Vec3 radial = rel - w.normal * dot(rel, w.normal);
   const double r = norm(radial);
+  if (w.shape == WallShape::CylinderOutside) {  // the specimen lies outside: distance r - R
+    n_into = r > 0.0 ? radial * (1.0 / r) : Vec3{1, 0, 0};
+    return r - w.radius_m;
+  }
   n_into = r > 0.0 ? radial * (-1.0 / r) : Vec3{1, 0, 0};
   return w.radius_m - r;
 }

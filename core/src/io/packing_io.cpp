@@ -15,6 +15,18 @@ std::vector<double> xyz(const Vec3& v) { return {v.x, v.y, v.z}; }
 // Spelled here rather than with dem::to_string(Shape): dem::io does not link dem::core.
 constexpr const char* kCube = "cube";
 constexpr const char* kCylinder = "cylinder";
+constexpr const char* kPrism = "prism";
+constexpr const char* kHollowBlock = "hollow-block";
+
+const char* shape_name(Shape s) {
+  switch (s) {
+    case Shape::Cube: return kCube;
+    case Shape::Cylinder: return kCylinder;
+    case Shape::Prism: return kPrism;
+    case Shape::HollowBlock: return kHollowBlock;
+  }
+  return kCube;
+}
 
 Vec3 vec3_of(const std::vector<double>& v, const std::filesystem::path& path, const char* name) {
   if (v.size() != 3) throw InputError(path.string() + ": packing dataset '" + name + "' must hold 3 values");
@@ -47,9 +59,15 @@ void save_packing(const Packing& p, const std::filesystem::path& path, std::stri
     h5::write_attr(r, "version", kPackingVersion);
     h5::write_attr(r, "key", p.key);
     h5::write_attr(r, "label", std::string(label));
-    h5::write_attr(r, "shape", p.geometry.shape == Shape::Cube ? kCube : kCylinder);
+    h5::write_attr(r, "shape", std::string(shape_name(p.geometry.shape)));
     h5::write_attr(r, "width_m", p.geometry.width_m);
     h5::write_attr(r, "height_m", p.geometry.height_m);
+    if (p.geometry.shape == Shape::Prism || p.geometry.shape == Shape::HollowBlock)
+      h5::write_attr(r, "depth_m", p.geometry.depth_m);
+    if (p.geometry.shape == Shape::HollowBlock) {
+      h5::write_attr(r, "void_count", static_cast<std::int64_t>(p.geometry.void_count));
+      h5::write_attr(r, "void_diameter_m", p.geometry.void_diameter_m);
+    }
     h5::write_attr(r, "vessel_volume_m3", p.vessel_volume_m3);
     h5::write_attr(r, "solid_volume_m3", p.solid_volume_m3);
     h5::write_attr(r, "porosity", p.porosity);
@@ -95,11 +113,21 @@ Packing load_packing(const std::filesystem::path& path, std::string_view expecte
     p.geometry.shape = Shape::Cube;
   } else if (shape == kCylinder) {
     p.geometry.shape = Shape::Cylinder;
+  } else if (shape == kPrism) {
+    p.geometry.shape = Shape::Prism;
+  } else if (shape == kHollowBlock) {
+    p.geometry.shape = Shape::HollowBlock;
   } else {
     throw InputError(path.string() + ": unknown specimen shape '" + shape + "'");
   }
   p.geometry.width_m = h5::read_attr_double(r, "width_m");
   p.geometry.height_m = h5::read_attr_double(r, "height_m");
+  if (p.geometry.shape == Shape::Prism || p.geometry.shape == Shape::HollowBlock)
+    p.geometry.depth_m = h5::read_attr_double(r, "depth_m");
+  if (p.geometry.shape == Shape::HollowBlock) {
+    p.geometry.void_count = static_cast<int>(h5::read_attr_int(r, "void_count"));
+    p.geometry.void_diameter_m = h5::read_attr_double(r, "void_diameter_m");
+  }
   p.vessel_volume_m3 = h5::read_attr_double(r, "vessel_volume_m3");
   p.solid_volume_m3 = h5::read_attr_double(r, "solid_volume_m3");
   p.porosity = h5::read_attr_double(r, "porosity");

@@ -5,6 +5,7 @@
 #include <ctime>
 
 #include "dem/io/h5.hpp"
+#include "dem/io/record_h5.hpp"
 
 namespace dem::io {
 namespace {
@@ -16,7 +17,20 @@ std::string utc_now() {
   return buf;
 }
 
-void write_material(hid_t g, const MaterialParams& m) {
+void write_vec3(hid_t g, const std::string& name, const std::vector<Vec3>& v, const char* units) {
+  std::vector<double> flat;
+  flat.reserve(3 * v.size());
+  for (const auto& x : v) {
+    flat.push_back(x.x);
+    flat.push_back(x.y);
+    flat.push_back(x.z);
+  }
+  h5::write_matrix(g, name, flat, v.size(), 3, units);
+}
+
+}  // namespace
+
+void write_material_attrs(hid_t g, const MaterialParams& m) {
   using h5::write_attr;
   write_attr(g, "contact_effective_modulus_pa", m.contact.effective_modulus_pa);
   write_attr(g, "contact_stiffness_ratio", m.contact.stiffness_ratio);
@@ -35,71 +49,111 @@ void write_material(hid_t g, const MaterialParams& m) {
   write_attr(g, "local_damping", m.local_damping);
 }
 
-void write_vec3(hid_t g, const std::string& name, const std::vector<Vec3>& v, const char* units) {
-  std::vector<double> flat;
-  flat.reserve(3 * v.size());
-  for (const auto& x : v) {
-    flat.push_back(x.x);
-    flat.push_back(x.y);
-    flat.push_back(x.z);
-  }
-  h5::write_matrix(g, name, flat, v.size(), 3, units);
+void write_provenance(hid_t f, const std::string& schema, const std::string& command_line, const std::string& mix,
+                      std::uint64_t seed, double bulk_density_kg_m3) {
+  h5::write_attr(f, "schema", schema);
+  h5::write_attr(f, "demcal_version", DEMCAL_VERSION);
+  h5::write_attr(f, "git_revision", DEMCAL_GIT_REV);
+  h5::write_attr(f, "created_utc", utc_now());
+  h5::write_attr(f, "command_line", command_line);
+  h5::write_attr(f, "mix", mix);
+  h5::write_attr(f, "seed", static_cast<std::int64_t>(seed));
+  h5::write_attr(f, "bulk_density_kg_m3", bulk_density_kg_m3);
 }
 
-}  // namespace
+void write_genesis_group(hid_t f, const GenesisOptions& go, const Packing& p) {
+  h5::Handle gen = h5::create_group(f, "genesis");
+  h5::write_attr(gen.id(), "shape", std::string(to_string(p.geometry.shape)));
+  h5::write_attr(gen.id(), "width_m", p.geometry.width_m);
+  h5::write_attr(gen.id(), "height_m", p.geometry.height_m);
+  if (p.geometry.shape == Shape::Prism || p.geometry.shape == Shape::HollowBlock)
+    h5::write_attr(gen.id(), "depth_m", p.geometry.depth_m);
+  if (p.geometry.shape == Shape::HollowBlock) {
+    h5::write_attr(gen.id(), "void_count", static_cast<std::int64_t>(p.geometry.void_count));
+    h5::write_attr(gen.id(), "void_diameter_m", p.geometry.void_diameter_m);
+  }
+  h5::write_attr(gen.id(), "resolution", std::string(to_string(go.resolution)));
+  h5::write_attr(gen.id(), "particles", static_cast<std::int64_t>(p.radius_m.size()));
+  h5::write_attr(gen.id(), "cutoff_m", p.cutoff_m);
+  h5::write_attr(gen.id(), "size_scale", p.size_scale);
+  h5::write_attr(gen.id(), "lumped_mass_percent", p.lumped_mass_percent);
+  h5::write_attr(gen.id(), "porosity", p.porosity);
+  h5::write_attr(gen.id(), "target_porosity", go.target_porosity);
+  h5::write_attr(gen.id(), "isotropic_stress_pa", p.isotropic_stress_pa);
+  h5::write_attr(gen.id(), "bond_gap_m", p.bond_gap_m);
+  h5::write_attr(gen.id(), "floaters_removed", static_cast<std::int64_t>(p.floaters_removed));
+  h5::write_attr(gen.id(), "steps", static_cast<std::int64_t>(p.steps));
+  h5::write_attr(gen.id(), "wall_seconds", p.wall_seconds);
+  h5::write_attr(gen.id(), "packing_key", p.key);
+}
+
+void write_breaks_and_state(hid_t f, const std::vector<BreakEvent>& breaks, const std::vector<Vec3>& position_m,
+                            const std::vector<Vec3>& velocity_mps, const std::vector<double>& radius_m,
+                            const std::vector<std::array<std::uint32_t, 2>>& bond_ends,
+                            const std::vector<BondStatus>& bond_status) {
+  h5::Handle br = h5::create_group(f, "breaks");
+  const std::size_t nb = breaks.size();
+  std::vector<double> bt_s(nb);
+  std::vector<Vec3> bpos(nb);
+  std::vector<std::int64_t> mode(nb), bond(nb);
+  for (std::size_t i = 0; i < nb; ++i) {
+    bt_s[i] = breaks[i].time_s;
+    bpos[i] = breaks[i].position_m;
+    mode[i] = static_cast<std::int64_t>(breaks[i].mode);
+    bond[i] = breaks[i].bond;
+  }
+  h5::write_vector(br.id(), "time_s", bt_s, "s");
+  write_vec3(br.id(), "position_m", bpos, "m");
+  h5::write_vector(br.id(), "mode", mode, "1 = tension, 2 = shear");
+  h5::write_vector(br.id(), "bond", bond, "index into /bonds");
+
+  h5::Handle pg = h5::create_group(f, "particles");
+  write_vec3(pg.id(), "position_m", position_m, "m");
+  write_vec3(pg.id(), "velocity_mps", velocity_mps, "m/s");
+  h5::write_vector(pg.id(), "radius_m", radius_m, "m");
+
+  h5::Handle bg = h5::create_group(f, "bonds");
+  std::vector<double> ends;
+  ends.reserve(2 * bond_ends.size());
+  std::vector<std::int64_t> ends_i, status;
+  for (const auto& e : bond_ends) {
+    ends_i.push_back(e[0]);
+    ends_i.push_back(e[1]);
+  }
+  for (auto s : bond_status) status.push_back(static_cast<std::int64_t>(s));
+  h5::write_vector(bg.id(), "ends", ends_i, "particle index pairs, flattened (n x 2)");
+  h5::write_vector(bg.id(), "status", status, "0 = intact, 1 = broken in tension, 2 = broken in shear");
+}
 
 void write_uniaxial_h5(const std::filesystem::path& path, const UniaxialRecord& rec) {
   const auto& r = *rec.result;
   h5::AtomicPath out(path);
   {
     h5::Handle f = h5::create_file(out.tmp());
-    h5::write_attr(f.id(), "schema", kUniaxialSchema);
-    h5::write_attr(f.id(), "demcal_version", DEMCAL_VERSION);
-    h5::write_attr(f.id(), "git_revision", DEMCAL_GIT_REV);
-    h5::write_attr(f.id(), "created_utc", utc_now());
-    h5::write_attr(f.id(), "command_line", rec.command_line);
-    h5::write_attr(f.id(), "mix", rec.mix);
-    h5::write_attr(f.id(), "seed", static_cast<std::int64_t>(rec.seed));
-    h5::write_attr(f.id(), "bulk_density_kg_m3", rec.bulk_density_kg_m3);
+    write_provenance(f.id(), kUniaxialSchema, rec.command_line, rec.mix, rec.seed, rec.bulk_density_kg_m3);
 
     h5::Handle par = h5::create_group(f.id(), "parameters");
-    write_material(par.id(), *rec.material);
+    write_material_attrs(par.id(), *rec.material);
     h5::write_attr(par.id(), "strain_rate_per_s", rec.options->strain_rate_per_s);
     h5::write_attr(par.id(), "stop_fraction", rec.options->stop_fraction);
     h5::write_attr(par.id(), "max_strain", rec.options->max_strain);
     h5::write_attr(par.id(), "time_step_safety", rec.options->time_step_safety);
 
-    const Packing& p = *rec.packing;
-    const GenesisOptions& go = *rec.genesis;
-    h5::Handle gen = h5::create_group(f.id(), "genesis");
-    h5::write_attr(gen.id(), "shape", std::string(to_string(p.geometry.shape)));
-    h5::write_attr(gen.id(), "width_m", p.geometry.width_m);
-    h5::write_attr(gen.id(), "height_m", p.geometry.height_m);
-    h5::write_attr(gen.id(), "resolution", std::string(to_string(go.resolution)));
-    h5::write_attr(gen.id(), "particles", static_cast<std::int64_t>(p.radius_m.size()));
-    h5::write_attr(gen.id(), "cutoff_m", p.cutoff_m);
-    h5::write_attr(gen.id(), "size_scale", p.size_scale);
-    h5::write_attr(gen.id(), "lumped_mass_percent", p.lumped_mass_percent);
-    h5::write_attr(gen.id(), "porosity", p.porosity);
-    h5::write_attr(gen.id(), "target_porosity", go.target_porosity);
-    h5::write_attr(gen.id(), "isotropic_stress_pa", p.isotropic_stress_pa);
-    h5::write_attr(gen.id(), "bond_gap_m", p.bond_gap_m);
-    h5::write_attr(gen.id(), "floaters_removed", static_cast<std::int64_t>(p.floaters_removed));
-    h5::write_attr(gen.id(), "steps", static_cast<std::int64_t>(p.steps));
-    h5::write_attr(gen.id(), "wall_seconds", p.wall_seconds);
-    h5::write_attr(gen.id(), "packing_key", p.key);
+    write_genesis_group(f.id(), *rec.genesis, *rec.packing);
 
     h5::Handle sum = h5::create_group(f.id(), "summary");
     h5::write_attr(sum.id(), "ok", static_cast<std::int64_t>(r.ok));
     h5::write_attr(sum.id(), "peak_found", static_cast<std::int64_t>(r.peak_found));
     h5::write_attr(sum.id(), "message", r.message);
     h5::write_attr(sum.id(), "peak_stress_pa", r.peak_stress_pa);
+    h5::write_attr(sum.id(), "peak_stress_gross_pa", r.peak_stress_gross_pa);
     h5::write_attr(sum.id(), "strain_at_peak", r.strain_at_peak);
     h5::write_attr(sum.id(), "young_modulus_pa", r.young_modulus_pa);
     h5::write_attr(sum.id(), "poisson_ratio", r.poisson_ratio);
     h5::write_attr(sum.id(), "platen_imbalance_at_peak", r.platen_imbalance_at_peak);
     h5::write_attr(sum.id(), "particle_density_kg_m3", r.particle_density_kg_m3);
     h5::write_attr(sum.id(), "cross_section_m2", r.cross_section_m2);
+    h5::write_attr(sum.id(), "gross_cross_section_m2", r.gross_cross_section_m2);
     h5::write_attr(sum.id(), "height_m", r.height_m);
     h5::write_attr(sum.id(), "particles", static_cast<std::int64_t>(r.particles));
     h5::write_attr(sum.id(), "bonds", static_cast<std::int64_t>(r.bonds));
@@ -136,38 +190,8 @@ void write_uniaxial_h5(const std::filesystem::path& path, const UniaxialRecord& 
     h5::write_vector(cur.id(), "broken_tension", bt, "1");
     h5::write_vector(cur.id(), "broken_shear", bs, "1");
 
-    h5::Handle br = h5::create_group(f.id(), "breaks");
-    const std::size_t nb = r.breaks.size();
-    std::vector<double> bt_s(nb);
-    std::vector<Vec3> bpos(nb);
-    std::vector<std::int64_t> mode(nb), bond(nb);
-    for (std::size_t i = 0; i < nb; ++i) {
-      bt_s[i] = r.breaks[i].time_s;
-      bpos[i] = r.breaks[i].position_m;
-      mode[i] = static_cast<std::int64_t>(r.breaks[i].mode);
-      bond[i] = r.breaks[i].bond;
-    }
-    h5::write_vector(br.id(), "time_s", bt_s, "s");
-    write_vec3(br.id(), "position_m", bpos, "m");
-    h5::write_vector(br.id(), "mode", mode, "1 = tension, 2 = shear");
-    h5::write_vector(br.id(), "bond", bond, "index into /bonds");
-
-    h5::Handle pg = h5::create_group(f.id(), "particles");
-    write_vec3(pg.id(), "position_m", r.final_position_m, "m");
-    write_vec3(pg.id(), "velocity_mps", r.final_velocity_mps, "m/s");
-    h5::write_vector(pg.id(), "radius_m", r.radius_m, "m");
-
-    h5::Handle bg = h5::create_group(f.id(), "bonds");
-    std::vector<double> ends;
-    ends.reserve(2 * r.bond_ends.size());
-    std::vector<std::int64_t> ends_i, status;
-    for (const auto& e : r.bond_ends) {
-      ends_i.push_back(e[0]);
-      ends_i.push_back(e[1]);
-    }
-    for (auto s : r.bond_status) status.push_back(static_cast<std::int64_t>(s));
-    h5::write_vector(bg.id(), "ends", ends_i, "particle index pairs, flattened (n x 2)");
-    h5::write_vector(bg.id(), "status", status, "0 = intact, 1 = broken in tension, 2 = broken in shear");
+    write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
+                           r.bond_status);
   }
   out.commit();
 }

@@ -39,7 +39,7 @@ Gauge make_gauge(const Packing& p) {
   Gauge g;
   const double band = 2.0 * *std::max_element(p.radius_m.begin(), p.radius_m.end());
   const auto& x = p.position_m;
-  if (p.geometry.shape == Shape::Cube) {
+  if (p.geometry.shape != Shape::Cylinder) {  // box faces (cube, prism, hollow block: outer faces)
     for (std::uint32_t i = 0; i < x.size(); ++i) {
       if (x[i].x < p.box_min_m.x + band) g.minus[0].push_back(i);
       if (x[i].x > p.box_max_m.x - band) g.plus[0].push_back(i);
@@ -58,7 +58,7 @@ Gauge make_gauge(const Packing& p) {
 }
 
 double lateral_strain(const Gauge& g, const std::vector<Vec3>& x, Shape shape) {
-  if (shape == Shape::Cube) {
+  if (shape != Shape::Cylinder) {
     double e = 0.0;
     for (int a = 0; a < 2; ++a) e += (mean_coord(x, g.plus[a], a) - mean_coord(x, g.minus[a], a)) / g.initial[a] - 1.0;
     return 0.5 * e;
@@ -114,9 +114,12 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   System s = make_bonded_specimen(packing, bulk_density, material, opt.bond_seed, opt.threads);
   res.particle_density_kg_m3 = s.particles.mass_kg.empty() ? 0.0 : particle_density_for(packing, bulk_density);
   res.height_m = packing.box_max_m.z - packing.box_min_m.z;
-  res.cross_section_m2 = packing.geometry.shape == Shape::Cube
-                             ? (packing.box_max_m.x - packing.box_min_m.x) * (packing.box_max_m.y - packing.box_min_m.y)
-                             : units::kPi * packing.box_max_m.x * packing.box_max_m.x;
+  res.gross_cross_section_m2 =
+      packing.geometry.shape != Shape::Cylinder
+          ? (packing.box_max_m.x - packing.box_min_m.x) * (packing.box_max_m.y - packing.box_min_m.y)
+          : units::kPi * packing.box_max_m.x * packing.box_max_m.x;
+  res.cross_section_m2 = res.gross_cross_section_m2;
+  for (const VoidCylinder& v : packing.geometry.voids()) res.cross_section_m2 -= units::kPi * v.radius_m * v.radius_m;
   res.bonds = s.bonds.size();
   res.particles = s.particles.size();
   res.mean_coordination = 2.0 * static_cast<double>(res.bonds) / static_cast<double>(res.particles);
@@ -145,7 +148,7 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   s.walls[1].velocity_mps = {0, 0, -v};
   // Lateral strain is measured from the gauge positions at the start of loading.
   Gauge g = gauge;
-  if (packing.geometry.shape == Shape::Cube) {
+  if (packing.geometry.shape != Shape::Cylinder) {
     for (int a = 0; a < 2; ++a)
       g.initial[a] = mean_coord(s.particles.position_m, g.plus[a], a) - mean_coord(s.particles.position_m, g.minus[a], a);
   } else {
@@ -205,6 +208,7 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   if (res.ok && (res.curve.empty() || res.curve.back().step != res.steps))
     record(res.steps, last_strain, last_stress, last_top, last_bottom);  // the point that stopped the test
   res.peak_stress_pa = peak;
+  res.peak_stress_gross_pa = peak * res.cross_section_m2 / res.gross_cross_section_m2;
   res.platen_imbalance_at_peak = imbalance;
   if (!res.curve.empty()) res.strain_at_peak = res.curve[peak_index].strain;
   // Elastic constants from the pre-peak window 10-50 % of the peak.

@@ -36,7 +36,7 @@ struct UniaxialOptions {
 
 struct CurvePoint {
   double strain = 0.0;          ///< axial, compression positive
-  double stress_pa = 0.0;       ///< mean platen force / cross-section, compression positive
+  double stress_pa = 0.0;       ///< mean platen force / net cross-section, compression positive
   double lateral_strain = 0.0;  ///< extension positive (gauge particles at the lateral faces)
   double time_s = 0.0;
   double top_force_n = 0.0, bottom_force_n = 0.0;
@@ -49,7 +49,8 @@ struct UniaxialResult {
   bool ok = true;                 ///< false: the run diverged (message says why)
   bool peak_found = false;        ///< stopped after a clear peak (not at max_strain)
   std::string message;
-  double peak_stress_pa = 0.0;    ///< = compressive strength
+  double peak_stress_pa = 0.0;    ///< = compressive strength, on the net cross-section
+  double peak_stress_gross_pa = 0.0;  ///< peak force / gross cross-section (= net except hollow block)
   double strain_at_peak = 0.0;
   double young_modulus_pa = 0.0;  ///< least-squares slope between 10 % and 50 % of the peak
   double poisson_ratio = 0.0;     ///< lateral / axial strain slope over the same window
@@ -61,7 +62,8 @@ struct UniaxialResult {
   double wall_seconds = 0.0;
   int threads = 1;
   double particle_density_kg_m3 = 0.0;
-  double cross_section_m2 = 0.0, height_m = 0.0;
+  double cross_section_m2 = 0.0, height_m = 0.0;  ///< net cross-section (voids excluded)
+  double gross_cross_section_m2 = 0.0;            ///< outer outline
   double mean_coordination = 0.0; ///< bonds per particle at the start
   std::vector<CurvePoint> curve;
   std::vector<BreakEvent> breaks;

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Groups shared by the HDF5 records of the lab tests (uniaxial, bending): the material parameters
+/// as SI attributes, the genesis group, and the provenance attributes of the file root.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/bonds.hpp"
+#include "dem/genesis.hpp"
+#include "dem/io/h5.hpp"
+#include "dem/material.hpp"
+
+namespace dem::io {
+
+/// Every micro-parameter in SI (`contact_*, bond_*, wall_*, local_damping`) as attributes of `group`.
+void write_material_attrs(hid_t group, const MaterialParams& m);
+/// `/genesis` with the specimen geometry and the packing's figures (README, HDF5 layout).
+void write_genesis_group(hid_t file, const GenesisOptions& options, const Packing& packing);
+/// Root attributes `schema, demcal_version, git_revision, created_utc, command_line, mix, seed,
+/// bulk_density_kg_m3`.
+void write_provenance(hid_t file, const std::string& schema, const std::string& command_line, const std::string& mix,
+                      std::uint64_t seed, double bulk_density_kg_m3);
+/// `/breaks` (time_s, position_m, mode, bond), `/particles` (final position_m, velocity_mps, radius_m)
+/// and `/bonds` (ends, status).
+void write_breaks_and_state(hid_t file, const std::vector<BreakEvent>& breaks, const std::vector<Vec3>& position_m,
+                            const std::vector<Vec3>& velocity_mps, const std::vector<double>& radius_m,
+                            const std::vector<std::array<std::uint32_t, 2>>& bond_ends,
+                            const std::vector<BondStatus>& bond_status);
+
+}  // namespace dem::io
