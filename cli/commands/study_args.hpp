@@ -160,7 +160,7 @@ inline std::string command_line_of(const CLI::App* cmd) {
   std::string s = "demcal " + cmd->get_name();
   for (const CLI::Option* o : cmd->get_options()) {
     if (o->count() == 0 || o->get_name() == "--help") continue;
-    const std::string flag = o->get_name(false, true);
+    const std::string flag = o->get_name();
     if (o->get_expected_max() == 0) {
       s += " " + flag;
       continue;
