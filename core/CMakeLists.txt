@@ -14,6 +14,7 @@ add_library(demcal_io
   src/io/h5.cpp
   src/io/packing_io.cpp
   src/io/uniaxial_h5.cpp
+  src/io/bending_h5.cpp
 )
 add_library(dem::io ALIAS demcal_io)
 target_include_directories(demcal_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${HDF5_INCLUDE_DIRS})
@@ -31,6 +32,7 @@ add_library(demcal_core
   src/grading.cpp
   src/genesis.cpp
   src/lab/uniaxial.cpp
+  src/lab/bending.cpp
   src/config.cpp
 )
 add_library(dem::core ALIAS demcal_core)

@@ -1,0 +1,291 @@
+// SPDX-License-Identifier: MIT
+#include "dem/lab/bending.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "dem/error.hpp"
+#include "dem/lab/uniaxial.hpp"
+#include "dem/system.hpp"
+#include "dem/units.hpp"
+
+namespace dem::lab {
+namespace {
+
+constexpr std::uint64_t kMaxRelaxSteps = 3000;
+// The loading speed rises linearly over this many steps: local damping does not act on the free beam's
+// rigid-body motion, so rollers starting at full speed throw the beam about; a ramp longer than the
+// bounce on the roller contacts (~1,000 steps here) seats it quasi-statically.
+constexpr std::uint64_t kRampSteps = 3000;
+constexpr double kShearCoefficient = 5.0 / 6.0;  // Timoshenko, rectangular section
+
+// Particles of the mid-height band near a station x (a yoke's reference point, ASTM C1609 style).
+std::vector<std::uint32_t> band_at(const std::vector<Vec3>& x, double station_x, double mid_z, double half_width) {
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t i = 0; i < x.size(); ++i)
+    if (std::fabs(x[i].x - station_x) < half_width && std::fabs(x[i].z - mid_z) < half_width) ids.push_back(i);
+  return ids;
+}
+
+double mean_z(const std::vector<Vec3>& x, const std::vector<std::uint32_t>& ids) {
+  double s = 0.0;
+  for (auto i : ids) s += x[i].z;
+  return s / static_cast<double>(ids.size());
+}
+
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  if (x.size() < 2) return 0.0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sx += x[i];
+    sy += y[i];
+    sxx += x[i] * x[i];
+    sxy += x[i] * y[i];
+  }
+  const double den = n * sxx - sx * sx;
+  return den != 0.0 ? (n * sxy - sx * sy) / den : 0.0;
+}
+
+// Centre of the densest cluster of x values within a window (sorted two-pointer; ties: leftmost).
+double densest_cluster(std::vector<double> xs, double window) {
+  if (xs.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(xs.begin(), xs.end());
+  std::size_t best_lo = 0, best_n = 0;
+  for (std::size_t lo = 0, hi = 0; lo < xs.size(); ++lo) {
+    while (hi < xs.size() && xs[hi] <= xs[lo] + window) ++hi;
+    if (hi - lo > best_n) {
+      best_n = hi - lo;
+      best_lo = lo;
+    }
+  }
+  double s = 0.0;
+  for (std::size_t k = best_lo; k < best_lo + best_n; ++k) s += xs[k];
+  return s / static_cast<double>(best_n);
+}
+
+// A roller (axis along y) at station x, tangent to the beam's particles from below (side = -1) or
+// from above (+1): its axis height is where the nearest particle just touches it, so no roller starts
+// with an overlap that would throw the free beam off the others.
+Wall roller(const Particles& p, double x, double radius, double side) {
+  double z = side < 0.0 ? std::numeric_limits<double>::max() : -std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double reach = radius + p.radius_m[i], dx = p.position_m[i].x - x;
+    if (std::fabs(dx) >= reach) continue;
+    const double dz = std::sqrt(reach * reach - dx * dx);
+    z = side < 0.0 ? std::min(z, p.position_m[i].z - dz) : std::max(z, p.position_m[i].z + dz);
+  }
+  Wall w;
+  w.shape = WallShape::CylinderOutside;
+  w.point_m = {x, 0, z};
+  w.normal = {0, 1, 0};
+  w.radius_m = radius;
+  return w;
+}
+
+}  // namespace
+
+std::string_view to_string(BendingLayout l) { return l == BendingLayout::ThreePoint ? "3-point" : "4-point"; }
+
+double beam_compliance_m_per_n(BendingLayout layout, double span, double b, double h, double young, double poisson) {
+  const double inertia = b * h * h * h / 12.0;
+  const double shear_modulus = young / (2.0 * (1.0 + poisson));
+  const double area = b * h;
+  if (layout == BendingLayout::ThreePoint)
+    return span * span * span / (48.0 * young * inertia) + span / (4.0 * kShearCoefficient * shear_modulus * area);
+  return 23.0 * span * span * span / (1296.0 * young * inertia) + span / (6.0 * kShearCoefficient * shear_modulus * area);
+}
+
+BendingResult run_bending(const Packing& packing, double bulk_density, const MaterialParams& material,
+                          const BendingOptions& opt) {
+  material.require_valid();
+  if (packing.geometry.shape != Shape::Prism)
+    throw InputError("bending: needs a prism packing (shape prism, beam along x), got " +
+                     std::string(dem::to_string(packing.geometry.shape)));
+  if (!(bulk_density > 0.0)) throw InputError("bending: bulk density must be > 0");
+  if (!(opt.roller_radius_m > 0.0)) throw InputError("bending: roller_radius_m must be > 0");
+  if (!(opt.roller_friction >= 0.0)) throw InputError("bending: roller_friction must be >= 0");
+  if (!(opt.fibre_strain_rate_per_s > 0.0)) throw InputError("bending: fibre_strain_rate_per_s must be > 0");
+  if (!(opt.stop_fraction > 0.0 && opt.stop_fraction < 1.0)) throw InputError("bending: stop_fraction outside (0, 1)");
+  if (!(opt.max_fibre_strain > 0.0)) throw InputError("bending: max_fibre_strain must be > 0");
+  if (!(opt.span_m >= 0.0)) throw InputError("bending: span_m must be >= 0 (0 = 3 x height)");
+  const auto t0 = std::chrono::steady_clock::now();
+  BendingResult res;
+  res.layout = opt.layout;
+  const Vec3 lo = packing.box_min_m, hi = packing.box_max_m;
+  res.length_m = hi.x - lo.x;
+  res.width_m = hi.y - lo.y;
+  res.height_m = hi.z - lo.z;
+  const double L = opt.span_m > 0.0 ? opt.span_m : 3.0 * res.height_m;
+  const double R = opt.roller_radius_m;
+  if (!(L + 2.0 * R <= res.length_m))
+    throw InputError("bending: span_m = " + std::to_string(L) + " m does not fit the beam: the supports need span + 2 x "
+                     "roller radius <= length " + std::to_string(res.length_m) + " m");
+  res.span_m = L;
+  res.load_span_m = opt.layout == BendingLayout::ThreePoint ? 0.0 : L / 3.0;  // third points (EN 12390-5)
+  res.roller_radius_m = R;
+  const double xc = 0.5 * (lo.x + hi.x), zc = 0.5 * (lo.z + hi.z);
+
+  System s = make_bonded_specimen(packing, bulk_density, material, opt.bond_seed, opt.threads);
+  s.material.wall.friction = opt.roller_friction;
+  s.walls.clear();  // the beam relaxes free of the genesis vessel first, then the rollers are placed
+  s.invalidate_neighbors();
+  res.bonds = s.bonds.size();
+  res.particles = s.particles.size();
+  s.dt_s = s.critical_time_step(opt.time_step_safety, 1);
+  res.dt_s = s.dt_s;
+  res.threads = s.threads_used();
+
+  auto fail = [&](const std::string& stage) {
+    res.ok = false;
+    res.message = "bending test (" + stage + "): " + s.health().message;
+  };
+  while (s.steps < kMaxRelaxSteps) {  // the packing's locked-in forces relax in the free beam
+    if (!s.step()) {
+      fail("relaxation");
+      break;
+    }
+    if (s.steps % 100 == 0 && s.unbalanced_force_ratio() < 1e-3) break;
+  }
+  res.relax_steps = s.steps;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {  // at rest before the rollers touch it
+    s.particles.velocity_mps[i] = {};
+    s.particles.angular_velocity_radps[i] = {};
+  }
+  // Walls 0, 1: supports below the beam; 2 (and 3): loading rollers on top.
+  s.walls = {roller(s.particles, xc - 0.5 * L, R, -1.0), roller(s.particles, xc + 0.5 * L, R, -1.0)};
+  if (opt.layout == BendingLayout::ThreePoint) {
+    s.walls.push_back(roller(s.particles, xc, R, 1.0));
+  } else {
+    s.walls.push_back(roller(s.particles, xc - L / 6.0, R, 1.0));
+    s.walls.push_back(roller(s.particles, xc + L / 6.0, R, 1.0));
+  }
+  s.invalidate_neighbors();
+
+  // Yoke: mid-height bands at midspan and over the supports, one largest diameter wide.
+  const double dmax = 2.0 * *std::max_element(packing.radius_m.begin(), packing.radius_m.end());
+  const auto& x = s.particles.position_m;
+  const auto mid = band_at(x, xc, zc, dmax);
+  const auto left = band_at(x, xc - 0.5 * L, zc, dmax), right = band_at(x, xc + 0.5 * L, zc, dmax);
+  if (mid.empty() || left.empty() || right.empty())
+    throw InputError("bending: no particle at mid-height at midspan or over a support; the beam is too coarse");
+  auto net_sag = [&] { return 0.5 * (mean_z(x, left) + mean_z(x, right)) - mean_z(x, mid); };
+  const double sag0 = net_sag();
+
+  const std::size_t first_loader = 2;
+  const double v = opt.fibre_strain_rate_per_s * L * L / (6.0 * res.height_m);
+  res.loading_speed_mps = v;
+  const double max_travel = opt.max_fibre_strain * L * L / (6.0 * res.height_m);
+  const auto max_steps = static_cast<std::uint64_t>(max_travel / (v * s.dt_s)) + 1 + kRampSteps / 2;
+  const std::uint64_t start = s.steps;
+  double travel = 0.0;
+  double peak = 0.0, imbalance = 0.0;
+  std::size_t peak_index = 0;
+  auto point = [&](std::uint64_t k, double load, double support) {
+    BendingPoint c;
+    c.deflection_m = net_sag() - sag0;
+    c.roller_travel_m = travel;
+    c.force_n = load;
+    c.support_force_n = support;
+    c.time_s = s.time_s;
+    c.step = k;
+    c.broken_tension = s.bonds.count(BondStatus::BrokenTension);
+    c.broken_shear = s.bonds.count(BondStatus::BrokenShear);
+    return c;
+  };
+  while (res.ok) {
+    // Supports and loading rollers approach each other at v / 2 each (as the UCS platens do): the free
+    // beam is squeezed, not pushed as a whole, so its rigid-body motion stays at rest.
+    const double speed = v * std::min(1.0, static_cast<double>(s.steps - start + 1) / kRampSteps);
+    for (std::size_t w = 0; w < s.walls.size(); ++w) s.walls[w].velocity_mps = {0, 0, w < first_loader ? 0.5 * speed : -0.5 * speed};
+    if (!s.step()) {
+      fail("loading");
+      break;
+    }
+    travel += speed * s.dt_s;
+    const std::uint64_t k = s.steps - start;
+    double load = 0.0, support = 0.0;
+    for (std::size_t w = 0; w < s.walls.size(); ++w) {
+      if (w < first_loader) support -= s.walls[w].force_n.z;  // particles push the supports down
+      else load += s.walls[w].force_n.z;                      // and the loading rollers up
+    }
+    // A peak counts only while the supports carry the load: the first touch of the loading roller
+    // accelerates the free beam, a spike the supports never see.
+    const bool carried = support > 0.5 * load;
+    if (carried && load > peak) peak = load;
+    const bool sample = k % opt.sample_every_steps == 0 || k == 1;
+    if (sample) {
+      res.curve.push_back(point(k, load, support));
+      if (carried && load >= peak) {
+        peak_index = res.curve.size() - 1;
+        imbalance = std::fabs(load - support) / std::max(1e-300, 0.5 * (load + support));
+      }
+      if (opt.progress && k % 500 == 0) {
+        const auto& c = res.curve.back();
+        opt.progress({c.deflection_m, load, peak, static_cast<std::size_t>(c.broken_tension + c.broken_shear), k});
+      }
+    }
+    // Failure breaks bonds; a drop without any (the free beam's bounce while it seats on the supports)
+    // is not a post-peak drop.
+    const double initial = res.curve.empty() ? 0.0 : res.curve.front().force_n;
+    const bool cracked = !s.bonds.events.empty();
+    if (cracked && peak > 10.0 * std::max(initial, 1e-6) && load < opt.stop_fraction * peak) {
+      res.peak_found = true;
+      if (!sample) res.curve.push_back(point(k, load, support));  // the point that stopped the test
+      break;
+    }
+    if (k >= max_steps) break;
+  }
+  res.steps = s.steps - start;
+  res.peak_force_n = peak;
+  res.force_imbalance_at_peak = imbalance;
+  const double b = res.width_m, h = res.height_m;
+  // EN 12390-5: f = 3 F L / (2 b h^2) (centre point), f = F L / (b h^2) (two points at the third points).
+  res.flexural_strength_pa = opt.layout == BendingLayout::ThreePoint ? 3.0 * peak * L / (2.0 * b * h * h)
+                                                                     : peak * L / (b * h * h);
+  if (!res.curve.empty()) {
+    const auto& c = res.curve[peak_index];
+    res.deflection_at_peak_m = c.deflection_m;
+    res.broken_tension_at_peak = c.broken_tension;
+    res.broken_shear_at_peak = c.broken_shear;
+  }
+  std::vector<double> d, f;
+  for (std::size_t i = 0; i <= peak_index && i < res.curve.size(); ++i) {
+    const auto& c = res.curve[i];
+    // 40-70 % of the peak: below it the free beam is still seating on the few particles that touch
+    // each roller (it rocks about x until two or more do: up to ~25 % of the peak on tiny beams).
+    if (c.force_n >= 0.4 * peak && c.force_n <= 0.7 * peak) {
+      d.push_back(c.deflection_m);
+      f.push_back(c.force_n);
+    }
+  }
+  res.stiffness_n_per_m = slope(d, f);
+  // The macro-crack: breaks on the tensile side (below mid-height), away from the crushing under the
+  // loading rollers (all breaks if none is there); the densest cluster along x in a window of h / 2.
+  std::vector<double> xs;
+  for (const BreakEvent& e : s.bonds.events)
+    if (e.position_m.z < zc) xs.push_back(e.position_m.x);
+  if (xs.empty())  // only crushing at the top: its location is the failure location
+    for (const BreakEvent& e : s.bonds.events) xs.push_back(e.position_m.x);
+  res.failure_x_m = densest_cluster(xs, 0.5 * h);
+  res.failure_offset_m = res.failure_x_m - xc;
+  res.broken_tension = s.bonds.count(BondStatus::BrokenTension);
+  res.broken_shear = s.bonds.count(BondStatus::BrokenShear);
+  res.breaks = s.bonds.events;
+  if (opt.keep_final_state) {
+    res.final_position_m = s.particles.position_m;
+    res.final_velocity_mps = s.particles.velocity_mps;
+    res.radius_m = s.particles.radius_m;
+    res.bond_ends = s.bonds.ends;
+    res.bond_status = s.bonds.status;
+  }
+  if (res.ok && !res.peak_found)
+    res.message = "no post-peak drop below " + std::to_string(opt.stop_fraction) + " x peak before the roller travel " +
+                  std::to_string(max_travel) + " m (max_fibre_strain " + std::to_string(opt.max_fibre_strain) + ")";
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace dem::lab
