@@ -2,6 +2,7 @@ add_executable(demcal
   main.cpp
   output.cpp
   commands/simulate.cpp
+  commands/bending.cpp
   commands/estimator.cpp
   commands/discover.cpp
   commands/calibrate.cpp

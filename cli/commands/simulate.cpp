@@ -9,6 +9,7 @@
 
 #include "../commands.hpp"
 #include "../output.hpp"
+#include "bending.hpp"
 #include "dem/config.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
@@ -21,7 +22,10 @@ namespace {
 
 struct SimulateFlags {
   std::string config, mix, data, resolution, shape, h5, packing_out;
+  std::string test = "uniaxial";
   double pb_strength_mpa = NAN, sdev_fraction = NAN, strain_rate = NAN, width_mm = NAN, height_mm = NAN;
+  double depth_mm = NAN, void_diameter_mm = NAN, span_mm = NAN, roller_radius_mm = NAN, fibre_rate = NAN;
+  int void_count = -1;
   double target_particles = NAN;
   long long seed = -1;
   int threads = 0;
@@ -81,12 +85,42 @@ int run_simulate(const SimulateFlags& f) {
     cfg.genesis.resolution = *r;
   }
   if (!f.shape.empty()) {
-    if (f.shape == "cube") cfg.genesis.geometry.shape = dem::Shape::Cube;
-    else if (f.shape == "cylinder") cfg.genesis.geometry.shape = dem::Shape::Cylinder;
-    else throw dem::InputError("--shape: '" + f.shape + "' is not cube|cylinder");
+    const auto shape = dem::parse_shape(f.shape);
+    if (!shape) throw dem::InputError("--shape: '" + f.shape + "' is not cube|cylinder|prism|hollow-block");
+    cfg.genesis.geometry.shape = *shape;
   }
-  if (f.has("--width-mm")) cfg.genesis.geometry.width_m = positive_flag(f.width_mm, "--width-mm") * dem::units::kMillimetre;
-  if (f.has("--height-mm")) cfg.genesis.geometry.height_m = positive_flag(f.height_mm, "--height-mm") * dem::units::kMillimetre;
+  dem::SpecimenGeometry& geo = cfg.genesis.geometry;
+  if (f.has("--width-mm")) geo.width_m = positive_flag(f.width_mm, "--width-mm") * dem::units::kMillimetre;
+  if (f.has("--height-mm")) geo.height_m = positive_flag(f.height_mm, "--height-mm") * dem::units::kMillimetre;
+  if (f.has("--depth-mm")) geo.depth_m = positive_flag(f.depth_mm, "--depth-mm") * dem::units::kMillimetre;
+  if (f.void_count != -1) {
+    if (f.void_count < 1 || f.void_count > 3) throw dem::InputError("--void-count: " + std::to_string(f.void_count) + " is not 1, 2 or 3");
+    geo.void_count = f.void_count;
+  }
+  if (f.has("--void-diameter-mm"))
+    geo.void_diameter_m = positive_flag(f.void_diameter_mm, "--void-diameter-mm") * dem::units::kMillimetre;
+  if ((f.has("--depth-mm") && geo.shape != dem::Shape::Prism && geo.shape != dem::Shape::HollowBlock) ||
+      ((f.void_count != -1 || f.has("--void-diameter-mm")) && geo.shape != dem::Shape::HollowBlock))
+    throw dem::InputError("--depth-mm needs --shape prism|hollow-block, --void-count/--void-diameter-mm need --shape hollow-block");
+  if (auto e = geo.validate(); !e.empty()) throw dem::InputError("--shape " + std::string(dem::to_string(geo.shape)) + ": " + e.front());
+  if (f.test != "uniaxial" && f.test != "bending3" && f.test != "bending4")
+    throw dem::InputError("--test: '" + f.test + "' is not uniaxial|bending3|bending4");
+  const bool bending = f.test == "bending3" || f.test == "bending4";
+  dem::lab::BendingOptions bend;
+  if (bending) {
+    if (geo.shape != dem::Shape::Prism)
+      throw dem::InputError("--test " + f.test + ": needs --shape prism (beam along x: --width-mm length, --depth-mm b, --height-mm h)");
+    bend.layout = f.test == "bending3" ? dem::lab::BendingLayout::ThreePoint : dem::lab::BendingLayout::FourPoint;
+    if (f.has("--span-mm")) bend.span_m = positive_flag(f.span_mm, "--span-mm") * dem::units::kMillimetre;
+    if (f.has("--roller-radius-mm")) bend.roller_radius_m = positive_flag(f.roller_radius_mm, "--roller-radius-mm") * dem::units::kMillimetre;
+    if (f.has("--fibre-strain-rate-per-s")) bend.fibre_strain_rate_per_s = positive_flag(f.fibre_rate, "--fibre-strain-rate-per-s");
+    const double span = bend.span_m > 0.0 ? bend.span_m : 3.0 * geo.height_m;
+    if (span + 2.0 * bend.roller_radius_m > geo.width_m)
+      throw dem::InputError("--span-mm: span " + fixed(span * 1e3, 1) + " mm + 2 roller radii does not fit the beam length --width-mm " +
+                            fixed(geo.width_m * 1e3, 1) + " mm");
+  } else if (f.has("--span-mm") || f.has("--roller-radius-mm") || f.has("--fibre-strain-rate-per-s")) {
+    throw dem::InputError("--span-mm/--roller-radius-mm/--fibre-strain-rate-per-s need --test bending3|bending4");
+  }
   if (f.has("--target-particles")) cfg.genesis.target_particles = positive_flag(f.target_particles, "--target-particles");
   if (f.has("--sdev-fraction")) {
     if (!std::isfinite(f.sdev_fraction) || f.sdev_fraction < 0.0)
@@ -122,6 +156,13 @@ int run_simulate(const SimulateFlags& f) {
     }
     write_text_file(f.packing_out, text);
   }
+  if (bending) {
+    BendingRun run{&mix, &cfg.genesis, &packing, &cfg.material, bend, *cfg.pb_strength_pa, cfg.seed, f.h5,
+                   f.command_line, f.json, [&](const std::string& line) { progress.line(line); }};
+    run.options.bond_seed = cfg.seed;
+    run.options.threads = f.threads;
+    return run_bending_command(run);
+  }
   cfg.test.bond_seed = cfg.seed;
   cfg.test.threads = f.threads;
   cfg.test.progress = [&](const dem::lab::UniaxialProgress& p) {
@@ -141,6 +182,10 @@ int run_simulate(const SimulateFlags& f) {
     nlohmann::json j{{"mix", mix.name},
                      {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
                      {"peak_stress_mpa", r.peak_stress_pa / 1e6},
+                     {"peak_stress_gross_mpa", r.peak_stress_gross_pa / 1e6},
+                     {"cross_section_mm2", r.cross_section_m2 * 1e6},
+                     {"gross_cross_section_mm2", r.gross_cross_section_m2 * 1e6},
+                     {"shape", std::string(dem::to_string(packing.geometry.shape))},
                      {"strain_at_peak", r.strain_at_peak},
                      {"young_modulus_gpa", r.young_modulus_pa / 1e9},
                      {"poisson_ratio", r.poisson_ratio},
@@ -174,7 +219,8 @@ int run_simulate(const SimulateFlags& f) {
             {"particles / bonds", std::to_string(r.particles) + " / " + std::to_string(r.bonds)},
             {"porosity / cut-off [mm] / size scale", fixed(packing.porosity, 3) + " / " + fixed(packing.cutoff_m * 1e3, 2) +
                                                          " / " + fixed(packing.size_scale, 3)},
-            {"peak stress = UCS [MPa]", fixed(r.peak_stress_pa / 1e6, 2)},
+            {"peak stress = UCS [MPa] (net / gross area)",
+             fixed(r.peak_stress_pa / 1e6, 2) + " / " + fixed(r.peak_stress_gross_pa / 1e6, 2)},
             {"strain at peak [%]", fixed(100.0 * r.strain_at_peak, 4)},
             {"Young's modulus [GPa]", fixed(r.young_modulus_pa / 1e9, 2)},
             {"Poisson's ratio [-]", fixed(r.poisson_ratio, 3)},
@@ -202,9 +248,17 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--seed", flags->seed, "random seed of packing and bond strengths (default 1)");
   sub->add_option("--resolution", flags->resolution, "coarse (~2k) | normal (~20k) | fine (~100k particles, 150 mm cube)");
   sub->add_option("--target-particles", flags->target_particles, "particle count (overrides --resolution)");
-  sub->add_option("--shape", flags->shape, "cube | cylinder");
-  sub->add_option("--width-mm", flags->width_mm, "cube edge or cylinder diameter [mm] (default 150)");
-  sub->add_option("--height-mm", flags->height_mm, "specimen height [mm] (default 150)");
+  sub->add_option("--shape", flags->shape, "cube | cylinder | prism | hollow-block");
+  sub->add_option("--width-mm", flags->width_mm, "cube edge, cylinder diameter, prism/block side along x [mm] (default 150)");
+  sub->add_option("--height-mm", flags->height_mm, "specimen height (z, the loading axis) [mm] (default 150)");
+  sub->add_option("--depth-mm", flags->depth_mm, "prism/block side along y [mm] (default 150)");
+  sub->add_option("--void-count", flags->void_count, "hollow block: vertical cylindrical voids along x, 1-3 (default 2)");
+  sub->add_option("--void-diameter-mm", flags->void_diameter_mm, "hollow block: void diameter [mm] (default 56)");
+  sub->add_option("--test", flags->test, "uniaxial (default) | bending3 | bending4 (prism beam along x)");
+  sub->add_option("--span-mm", flags->span_mm, "bending: support span [mm] (default 3 x height)");
+  sub->add_option("--roller-radius-mm", flags->roller_radius_mm, "bending: roller radius [mm] (default 10)");
+  sub->add_option("--fibre-strain-rate-per-s", flags->fibre_rate,
+                  "bending: loading speed as extreme-fibre strain rate, v = rate L^2 / (6 h) (default 0.02)");
   sub->add_option("--strain-rate-per-s", flags->strain_rate, "platen strain rate [1/s] (default 0.5)");
   sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)");
   sub->add_option("--h5", flags->h5, "write results to this HDF5 file");
@@ -213,7 +267,8 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
   sub->callback([flags, sub, &ctx, &app] {
     for (const char* name : {"--pb-strength-mpa", "--width-mm", "--height-mm", "--target-particles", "--sdev-fraction",
-                             "--strain-rate-per-s"})
+                             "--strain-rate-per-s", "--depth-mm", "--void-diameter-mm", "--span-mm", "--roller-radius-mm",
+                             "--fibre-strain-rate-per-s"})
       if (sub->get_option(name)->count() > 0) flags->given.insert(name);
     flags->command_line = "demcal simulate";
     for (const auto& s : app.remaining()) flags->command_line += " " + s;
