@@ -34,7 +34,7 @@ dem_test(core/genesis dem::core)
 dem_test(core/specimen dem::core)
 dem_test(core/wall_outside dem::core)
 dem_test(core/genesis_shapes dem::core)
-dem_test(core/bending dem::core)
+dem_test(core/bending dem::io)
 dem_test(cli/simulate_cli dem::io nlohmann_json::nlohmann_json)
 dem_test(cli/study_cli dem::io nlohmann_json::nlohmann_json)
 

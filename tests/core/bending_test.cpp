@@ -6,9 +6,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <unistd.h>
 
 #include "dem/error.hpp"
 #include "dem/genesis.hpp"
+#include "dem/io/bending_h5.hpp"
+#include "dem/io/h5.hpp"
 #include "dem/lab/bending.hpp"
 #include "dem/lab/uniaxial.hpp"
 #include "dem/mix.hpp"
@@ -45,7 +49,7 @@ class Bending : public ::testing::Test {
     c.target_particles = kBeamParticles * kCube * kCube * kCube / (kLength * kSide * kSide);
     c.threads = 1;
     cube_ = new dem::Packing(dem::generate_packing(mix.fractions, c));
-    base_ = new dem::lab::BendingResult(bend(material(kSigma)));
+    base_ = new dem::lab::BendingResult(bend(material(kSigma), true));
     strong_ = new dem::lab::BendingResult(bend(material(2.0 * kSigma)));
   }
   static void TearDownTestSuite() {
@@ -62,12 +66,12 @@ class Bending : public ::testing::Test {
     return m;
   }
 
-  static dem::lab::BendingResult bend(const dem::MaterialParams& m) {
+  static dem::lab::BendingResult bend(const dem::MaterialParams& m, bool keep_state = false) {
     dem::lab::BendingOptions b;
     b.layout = dem::lab::BendingLayout::ThreePoint;
     b.fibre_strain_rate_per_s = kFibreRate;
     b.threads = 1;
-    b.keep_final_state = false;
+    b.keep_final_state = keep_state;
     auto r = dem::lab::run_bending(*beam_, density_, m, b);
     EXPECT_TRUE(r.ok) << r.message;
     EXPECT_TRUE(r.peak_found) << r.message;
@@ -135,6 +139,27 @@ TEST_F(Bending, FlexuralStrengthFailureLocationAndBalance) {
   EXPECT_LT(std::fabs(r.failure_offset_m), 0.25 * r.span_m);  // middle half of the span
   EXPECT_GT(r.broken_tension + r.broken_shear, 0u);
   EXPECT_LT(r.force_imbalance_at_peak, 0.1);
+}
+
+// The HDF5 record (schema demcal/bending/1, README) holds what the run returned.
+TEST_F(Bending, Hdf5RecordHoldsTheSummaryAndTheCurve) {
+  const auto path = std::filesystem::temp_directory_path() / ("demcal_bending_" + std::to_string(::getpid()) + ".h5");
+  const dem::GenesisOptions genesis;
+  const dem::MaterialParams m = material(kSigma);
+  const dem::lab::BendingOptions options;
+  dem::io::write_bending_h5(path, {"Light N", "test", 1, density_, &genesis, beam_, &m, &options, base_});
+  {
+    dem::h5::Handle f = dem::h5::open_file(path);
+    EXPECT_EQ(dem::h5::read_attr_string(f.id(), "schema"), "demcal/bending/1");
+    dem::h5::Handle sum = dem::h5::open_group(f.id(), "summary");
+    EXPECT_EQ(dem::h5::read_attr_double(sum.id(), "peak_force_n"), base_->peak_force_n);
+    EXPECT_EQ(dem::h5::read_attr_double(sum.id(), "flexural_strength_pa"), base_->flexural_strength_pa);
+    dem::h5::Handle curve = dem::h5::open_group(f.id(), "curve");
+    EXPECT_EQ(dem::h5::read_vector(curve.id(), "force_n").size(), base_->curve.size());
+    dem::h5::Handle parts = dem::h5::open_group(f.id(), "particles");
+    EXPECT_EQ(dem::h5::read_vector(parts.id(), "radius_m").size(), base_->particles);
+  }
+  std::filesystem::remove(path);
 }
 
 TEST_F(Bending, ShapeOtherThanPrismIsAnInputError) {
