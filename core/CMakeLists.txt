@@ -14,6 +14,7 @@ add_library(demcal_io
   src/io/h5.cpp
   src/io/packing_io.cpp
   src/io/uniaxial_h5.cpp
+  src/io/tension_tests_h5.cpp
   src/io/bending_h5.cpp
 )
 add_library(dem::io ALIAS demcal_io)
@@ -29,10 +30,14 @@ add_library(demcal_core
   src/bonds.cpp
   src/neighbor_list.cpp
   src/system.cpp
+  src/system_views.cpp
   src/grading.cpp
   src/genesis.cpp
   src/lab/uniaxial.cpp
   src/lab/bending.cpp
+  src/lab/brazilian.cpp
+  src/lab/direct_tension.cpp
+  src/lab/measurement.cpp
   src/config.cpp
 )
 add_library(dem::core ALIAS demcal_core)

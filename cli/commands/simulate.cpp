@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-/// `demcal simulate`: genesis + uniaxial compression of one specimen of a bundled (or given) mix.
+/// `demcal simulate`: genesis + one virtual lab test (uniaxial compression, Brazilian, direct
+/// tension) of one specimen of a bundled (or given) mix.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +14,10 @@
 #include "dem/config.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
+#include "dem/io/tension_tests_h5.hpp"
 #include "dem/io/uniaxial_h5.hpp"
+#include "dem/lab/brazilian.hpp"
+#include "dem/lab/direct_tension.hpp"
 #include "dem/mix.hpp"
 #include "dem/units.hpp"
 
@@ -22,7 +26,8 @@ namespace {
 
 struct SimulateFlags {
   std::string config, mix, data, resolution, shape, h5, packing_out;
-  std::string test = "uniaxial";
+  std::string test = "uniaxial";  ///< uniaxial | bending3 | bending4 | brazilian | tension
+  int measure_spheres = 0;        ///< measurement spheres across the mid-section (0 = none)
   double pb_strength_mpa = NAN, sdev_fraction = NAN, strain_rate = NAN, width_mm = NAN, height_mm = NAN;
   double depth_mm = NAN, void_diameter_mm = NAN, span_mm = NAN, roller_radius_mm = NAN, fibre_rate = NAN;
   int void_count = -1;
@@ -64,7 +69,194 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
 };
 
+// Measurement-sphere profile as JSON (MPa, mm), tension positive.
+nlohmann::json profile_json(const dem::lab::StressProfile& p, const char* line) {
+  nlohmann::json spheres = nlohmann::json::array();
+  for (std::size_t k = 0; k < p.spheres.size(); ++k) {
+    const auto& sp = p.spheres[k];
+    const auto& st = p.stress[k].stress_pa;
+    spheres.push_back({{"x_mm", sp.centre_m.x * 1e3},
+                       {"y_mm", sp.centre_m.y * 1e3},
+                       {"z_mm", sp.centre_m.z * 1e3},
+                       {"radius_mm", sp.radius_m * 1e3},
+                       {"particles", p.stress[k].particles},
+                       {"porosity", p.stress[k].porosity},
+                       {"sxx_mpa", st(0, 0) / 1e6},
+                       {"syy_mpa", st(1, 1) / 1e6},
+                       {"szz_mpa", st(2, 2) / 1e6},
+                       {"sxy_mpa", st(0, 1) / 1e6},
+                       {"syz_mpa", st(1, 2) / 1e6},
+                       {"szx_mpa", st(2, 0) / 1e6}});
+  }
+  return {{"line", line}, {"load_kn", p.load_n / 1e3}, {"step", p.step}, {"spheres", spheres}};
+}
+
+// The genesis and timing fields every test's JSON carries.
+void add_common_json(nlohmann::json& j, const dem::SimulationConfig& cfg, const dem::Packing& packing, double test_s,
+                     int threads, const SimulateFlags& f) {
+  j["resolution"] = std::string(dem::to_string(cfg.genesis.resolution));
+  j["porosity"] = packing.porosity;
+  j["cutoff_mm"] = packing.cutoff_m * 1e3;
+  j["size_scale"] = packing.size_scale;
+  j["genesis_steps"] = packing.steps;
+  j["genesis_seconds"] = packing.wall_seconds;
+  j["test_seconds"] = test_s;
+  j["wall_seconds"] = test_s + packing.wall_seconds;
+  j["threads"] = threads;
+  j["seed"] = cfg.seed;
+  if (!f.h5.empty()) j["h5"] = f.h5;
+}
+
+int report_brazilian(const SimulateFlags& f, const dem::SimulationConfig& cfg, const dem::Mix& mix,
+                     const dem::Packing& packing, Progress& progress) {
+  dem::lab::BrazilianOptions o;
+  if (f.has("--strain-rate-per-s")) o.loading_rate_per_s = f.strain_rate;
+  o.stop_fraction = cfg.test.stop_fraction;
+  o.time_step_safety = cfg.test.time_step_safety;
+  o.bond_seed = cfg.seed;
+  o.threads = f.threads;
+  o.measure_spheres = f.measure_spheres;
+  o.progress = [&](const dem::lab::LoadProgress& p) {
+    progress.line("[loading] closure " + fixed(p.displacement_m * 1e3, 4) + " mm  force " + fixed(p.force_n / 1e3, 3) +
+                  " kN  peak " + fixed(p.peak_force_n / 1e3, 3) + " kN  broken bonds " + std::to_string(p.broken));
+  };
+  const auto r = dem::lab::run_brazilian(packing, mix.density_kg_m3, cfg.material, o);
+  if (!r.ok) throw dem::RunError(r.message);
+  if (!r.peak_found) std::cerr << "warning: " << r.message << '\n';
+  if (!f.h5.empty())
+    dem::io::write_brazilian_h5(f.h5, {mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing, &cfg.material},
+                                o, r);
+  if (f.json) {
+    nlohmann::json j{{"test", "brazilian"},
+                     {"mix", mix.name},
+                     {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
+                     {"tensile_strength_mpa", r.tensile_strength_pa / 1e6},
+                     {"peak_force_kn", r.peak_force_n / 1e3},
+                     {"displacement_at_peak_mm", r.displacement_at_peak_m * 1e3},
+                     {"platen_imbalance_at_peak", r.platen_imbalance_at_peak},
+                     {"peak_found", r.peak_found},
+                     {"break_distance_along_load", r.break_distance_along_load},
+                     {"diameter_mm", r.diameter_m * 1e3},
+                     {"thickness_mm", r.thickness_m * 1e3},
+                     {"loading_rate_per_s", o.loading_rate_per_s},
+                     {"particles", r.particles},
+                     {"bonds", r.bonds},
+                     {"bonds_broken_tension", r.broken_tension},
+                     {"bonds_broken_shear", r.broken_shear},
+                     {"steps", r.steps},
+                     {"relax_steps", r.relax_steps},
+                     {"dt_s", r.dt_s}};
+    add_common_json(j, cfg, packing, r.wall_seconds, r.threads, f);
+    if (!r.profile.spheres.empty()) {
+      j["profile"] = profile_json(r.profile, "loaded diameter (x through the centre, mid-thickness)");
+      const double cx = packing.box_min_m.x, cy = packing.box_min_m.y;
+      for (std::size_t k = 0; k < r.profile.spheres.size(); ++k) {
+        const auto& sp = r.profile.spheres[k];
+        const auto e = dem::lab::brazilian_elastic_stress_in_sphere(r.profile.load_n, r.diameter_m, r.thickness_m,
+                                                                    sp.centre_m.x - cx, sp.centre_m.y - cy, sp.radius_m);
+        j["profile"]["spheres"][k]["elastic_sxx_mpa"] = e.xx / 1e6;
+        j["profile"]["spheres"][k]["elastic_syy_mpa"] = e.yy / 1e6;
+      }
+    }
+    print_json(j);
+    return 0;
+  }
+  TextTable t;
+  t.header = {"quantity", "value"};
+  t.rows = {{"mix / test", mix.name + " / Brazilian"},
+            {"bond strength sigma_pb [MPa]", fixed(*cfg.pb_strength_pa / 1e6, 2)},
+            {"disc D x t [mm]", fixed(r.diameter_m * 1e3, 1) + " x " + fixed(r.thickness_m * 1e3, 1)},
+            {"particles / bonds", std::to_string(r.particles) + " / " + std::to_string(r.bonds)},
+            {"tensile strength 2F/(pi D t) [MPa]", fixed(r.tensile_strength_pa / 1e6, 3)},
+            {"peak force [kN] / closure at peak [mm]", fixed(r.peak_force_n / 1e3, 3) + " / " + fixed(r.displacement_at_peak_m * 1e3, 4)},
+            {"bonds broken tension / shear", std::to_string(r.broken_tension) + " / " + std::to_string(r.broken_shear)},
+            {"breaks: median |x - centre| / R (0 split, 1 platens)", fixed(r.break_distance_along_load, 2)},
+            {"platen force imbalance at peak [%]", fixed(100.0 * r.platen_imbalance_at_peak, 2) +
+                                                       (r.platen_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
+            {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
+                                                   scientific(r.dt_s, 3)},
+            {"wall time [s] (threads)", fixed(r.wall_seconds + packing.wall_seconds, 2) + " (" + std::to_string(r.threads) + ")"}};
+  for (std::size_t k = 0; k < r.profile.spheres.size(); ++k)
+    t.rows.push_back({"sphere x = " + fixed(r.profile.spheres[k].centre_m.x * 1e3, 1) + " mm: sxx / syy [MPa]",
+                      fixed(r.profile.stress[k].stress_pa(0, 0) / 1e6, 3) + " / " + fixed(r.profile.stress[k].stress_pa(1, 1) / 1e6, 3)});
+  std::cout << t.render();
+  if (!f.h5.empty()) std::cout << "results: " << f.h5 << '\n';
+  return 0;
+}
+
+int report_tension(const SimulateFlags& f, const dem::SimulationConfig& cfg, const dem::Mix& mix, const dem::Packing& packing,
+                   Progress& progress) {
+  dem::lab::DirectTensionOptions o;
+  if (f.has("--strain-rate-per-s")) o.strain_rate_per_s = f.strain_rate;
+  o.stop_fraction = cfg.test.stop_fraction;
+  o.time_step_safety = cfg.test.time_step_safety;
+  o.bond_seed = cfg.seed;
+  o.threads = f.threads;
+  o.measure_spheres = f.measure_spheres;
+  o.progress = [&](const dem::lab::LoadProgress& p) {
+    progress.line("[loading] opening " + fixed(p.displacement_m * 1e3, 4) + " mm  force " + fixed(p.force_n / 1e3, 3) +
+                  " kN  peak " + fixed(p.peak_force_n / 1e3, 3) + " kN  broken bonds " + std::to_string(p.broken));
+  };
+  const auto r = dem::lab::run_direct_tension(packing, mix.density_kg_m3, cfg.material, o);
+  if (!r.ok) throw dem::RunError(r.message);
+  if (!r.peak_found) std::cerr << "warning: " << r.message << '\n';
+  if (!f.h5.empty())
+    dem::io::write_tension_h5(f.h5, {mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing, &cfg.material},
+                              o, r);
+  if (f.json) {
+    nlohmann::json j{{"test", "tension"},
+                     {"mix", mix.name},
+                     {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
+                     {"tensile_strength_mpa", r.tensile_strength_pa / 1e6},
+                     {"peak_force_kn", r.peak_force_n / 1e3},
+                     {"strain_at_peak", r.strain_at_peak},
+                     {"young_modulus_gpa", r.young_modulus_pa / 1e9},
+                     {"grip_imbalance_at_peak", r.grip_imbalance_at_peak},
+                     {"fracture_position", r.fracture_position},
+                     {"peak_found", r.peak_found},
+                     {"cross_section_mm2", r.cross_section_m2 * 1e6},
+                     {"gauge_length_mm", r.gauge_length_m * 1e3},
+                     {"grip_thickness_mm", r.grip_thickness_m * 1e3},
+                     {"strain_rate_per_s", o.strain_rate_per_s},
+                     {"particles", r.particles},
+                     {"bonds", r.bonds},
+                     {"bonds_broken_tension", r.broken_tension},
+                     {"bonds_broken_shear", r.broken_shear},
+                     {"steps", r.steps},
+                     {"relax_steps", r.relax_steps},
+                     {"dt_s", r.dt_s}};
+    add_common_json(j, cfg, packing, r.wall_seconds, r.threads, f);
+    if (!r.profile.spheres.empty()) j["profile"] = profile_json(r.profile, "x through the axis at mid-height");
+    print_json(j);
+    return 0;
+  }
+  TextTable t;
+  t.header = {"quantity", "value"};
+  t.rows = {{"mix / test", mix.name + " / direct tension"},
+            {"bond strength sigma_pb [MPa]", fixed(*cfg.pb_strength_pa / 1e6, 2)},
+            {"particles / bonds", std::to_string(r.particles) + " / " + std::to_string(r.bonds)},
+            {"gauge length / grip layers [mm]", fixed(r.gauge_length_m * 1e3, 1) + " / " + fixed(r.grip_thickness_m * 1e3, 1)},
+            {"tensile strength F/A [MPa]", fixed(r.tensile_strength_pa / 1e6, 3)},
+            {"peak force [kN] / strain at peak", fixed(r.peak_force_n / 1e3, 3) + " / " + scientific(r.strain_at_peak, 3)},
+            {"Young's modulus in tension [GPa]", fixed(r.young_modulus_pa / 1e9, 2)},
+            {"fracture position (0 bottom grip, 1 top)", fixed(r.fracture_position, 2)},
+            {"bonds broken tension / shear", std::to_string(r.broken_tension) + " / " + std::to_string(r.broken_shear)},
+            {"grip force imbalance at peak [%]", fixed(100.0 * r.grip_imbalance_at_peak, 2) +
+                                                     (r.grip_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
+            {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
+                                                   scientific(r.dt_s, 3)},
+            {"wall time [s] (threads)", fixed(r.wall_seconds + packing.wall_seconds, 2) + " (" + std::to_string(r.threads) + ")"}};
+  for (std::size_t k = 0; k < r.profile.spheres.size(); ++k)
+    t.rows.push_back({"sphere x = " + fixed(r.profile.spheres[k].centre_m.x * 1e3, 1) + " mm: szz [MPa]",
+                      fixed(r.profile.stress[k].stress_pa(2, 2) / 1e6, 3)});
+  std::cout << t.render();
+  if (!f.h5.empty()) std::cout << "results: " << f.h5 << '\n';
+  return 0;
+}
+
 int run_simulate(const SimulateFlags& f) {
+  if (f.measure_spheres < 0 || f.measure_spheres > 1000)
+    throw dem::InputError("--measure-spheres: " + std::to_string(f.measure_spheres) + " outside [0, 1000]");
   dem::SimulationConfig cfg = f.config.empty() ? dem::default_simulation_config() : dem::load_simulation_config(f.config);
   if (!f.mix.empty()) cfg.mix = f.mix;
   if (!f.data.empty()) cfg.data = f.data;
@@ -102,9 +294,18 @@ int run_simulate(const SimulateFlags& f) {
   if ((f.has("--depth-mm") && geo.shape != dem::Shape::Prism && geo.shape != dem::Shape::HollowBlock) ||
       ((f.void_count != -1 || f.has("--void-diameter-mm")) && geo.shape != dem::Shape::HollowBlock))
     throw dem::InputError("--depth-mm needs --shape prism|hollow-block, --void-count/--void-diameter-mm need --shape hollow-block");
+  if (f.test == "brazilian") {
+    // A disc: a genesis cylinder (axis z), thickness half the diameter unless --height-mm is given.
+    if (!f.shape.empty() && f.shape != "cylinder")
+      throw dem::InputError("--shape: the Brazilian test needs a cylinder (disc), not '" + f.shape + "'");
+    geo.shape = dem::Shape::Cylinder;
+    if (!f.has("--height-mm")) geo.height_m = 0.5 * geo.width_m;
+  }
+  if (f.test == "tension" && geo.shape == dem::Shape::HollowBlock)
+    throw dem::InputError("--shape: the tension test needs a cube, prism or cylinder, not a hollow block");
   if (auto e = geo.validate(); !e.empty()) throw dem::InputError("--shape " + std::string(dem::to_string(geo.shape)) + ": " + e.front());
-  if (f.test != "uniaxial" && f.test != "bending3" && f.test != "bending4")
-    throw dem::InputError("--test: '" + f.test + "' is not uniaxial|bending3|bending4");
+  if (f.test != "uniaxial" && f.test != "bending3" && f.test != "bending4" && f.test != "brazilian" && f.test != "tension")
+    throw dem::InputError("--test: '" + f.test + "' is not uniaxial|bending3|bending4|brazilian|tension");
   const bool bending = f.test == "bending3" || f.test == "bending4";
   dem::lab::BendingOptions bend;
   if (bending) {
@@ -163,8 +364,11 @@ int run_simulate(const SimulateFlags& f) {
     run.options.threads = f.threads;
     return run_bending_command(run);
   }
+  if (f.test == "brazilian") return report_brazilian(f, cfg, mix, packing, progress);
+  if (f.test == "tension") return report_tension(f, cfg, mix, packing, progress);
   cfg.test.bond_seed = cfg.seed;
   cfg.test.threads = f.threads;
+  cfg.test.measure_spheres = f.measure_spheres;
   cfg.test.progress = [&](const dem::lab::UniaxialProgress& p) {
     progress.line("[loading] strain " + fixed(100.0 * p.strain, 4) + " %  stress " + fixed(p.stress_pa / 1e6, 2) +
                   " MPa  peak " + fixed(p.peak_stress_pa / 1e6, 2) + " MPa  broken bonds " + std::to_string(p.broken));
@@ -208,6 +412,8 @@ int run_simulate(const SimulateFlags& f) {
                      {"wall_seconds", total_s},
                      {"threads", r.threads},
                      {"seed", cfg.seed}};
+    j["test"] = "uniaxial";
+    if (!r.profile.spheres.empty()) j["profile"] = profile_json(r.profile, "x through the centre at mid-height");
     if (!f.h5.empty()) j["h5"] = f.h5;
     print_json(j);
     return 0;
@@ -225,6 +431,7 @@ int run_simulate(const SimulateFlags& f) {
             {"Young's modulus [GPa]", fixed(r.young_modulus_pa / 1e9, 2)},
             {"Poisson's ratio [-]", fixed(r.poisson_ratio, 3)},
             {"bonds broken tension / shear", std::to_string(r.broken_tension) + " / " + std::to_string(r.broken_shear)},
+            {"breaks: median |x - centre| / R (0 split, 1 platens)", fixed(r.break_distance_along_load, 2)},
             {"platen force imbalance at peak [%]", fixed(100.0 * r.platen_imbalance_at_peak, 2) +
                                                        (r.platen_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
             {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
@@ -239,7 +446,7 @@ int run_simulate(const SimulateFlags& f) {
 
 void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   auto flags = std::make_shared<SimulateFlags>();
-  CLI::App* sub = app.add_subcommand("simulate", "Genesis + uniaxial compression of one specimen");
+  CLI::App* sub = app.add_subcommand("simulate", "Genesis + a virtual lab test (uniaxial, Brazilian, tension) of one specimen");
   sub->add_option("--config", flags->config, "TOML configuration file (full control; flags override it)");
   sub->add_option("--mix", flags->mix, "mix name from the table, e.g. \"Gravel A\"");
   sub->add_option("--data", flags->data, "mix table CSV (default: datasets/no_fines_concrete.csv)");
@@ -254,12 +461,18 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--depth-mm", flags->depth_mm, "prism/block side along y [mm] (default 150)");
   sub->add_option("--void-count", flags->void_count, "hollow block: vertical cylindrical voids along x, 1-3 (default 2)");
   sub->add_option("--void-diameter-mm", flags->void_diameter_mm, "hollow block: void diameter [mm] (default 56)");
-  sub->add_option("--test", flags->test, "uniaxial (default) | bending3 | bending4 (prism beam along x)");
+  sub->add_option("--test", flags->test,
+                  "uniaxial (default) | bending3 | bending4 (prism beam along x) | brazilian (disc D x D/2 between "
+                  "platens) | tension (pulled by grip layers)");
   sub->add_option("--span-mm", flags->span_mm, "bending: support span [mm] (default 3 x height)");
   sub->add_option("--roller-radius-mm", flags->roller_radius_mm, "bending: roller radius [mm] (default 10)");
   sub->add_option("--fibre-strain-rate-per-s", flags->fibre_rate,
                   "bending: loading speed as extreme-fibre strain rate, v = rate L^2 / (6 h) (default 0.02)");
-  sub->add_option("--strain-rate-per-s", flags->strain_rate, "platen strain rate [1/s] (default 0.5)");
+  sub->add_option("--strain-rate-per-s", flags->strain_rate,
+                  "loading rate [1/s]: platen strain rate (uniaxial, default 0.5), closure / D (brazilian, default 0.05), "
+                  "grip opening / gauge length (tension, default 0.05)");
+  sub->add_option("--measure-spheres", flags->measure_spheres,
+                  "measurement spheres across the mid-section: stress profile at the peak in the JSON/HDF5 (0 = none)");
   sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)");
   sub->add_option("--h5", flags->h5, "write results to this HDF5 file");
   sub->add_option("--packing-out", flags->packing_out, "also write the packing as text (x y z r in m) for other codes");

@@ -79,6 +79,21 @@ class System {
   /// Threads actually used by the parallel loops.
   [[nodiscard]] int threads_used() const;
 
+  /// Read-only view of the interactions for measurement (Love-Weber stress, lab/measurement.hpp):
+  /// the pairs (i < j) of the last step and the force each exerted on its particle i (zero when out
+  /// of contact). Filled by the force loop anyway, so reading them costs the loop nothing.
+  [[nodiscard]] const std::vector<Pair>& interaction_pairs() const { return pair_; }
+  [[nodiscard]] const std::vector<Vec3>& interaction_force_on_i() const { return out_force_; }
+  /// A particle-wall contact at the current positions.
+  struct WallContact {
+    std::uint32_t wall = 0, particle = 0;
+    Vec3 point_m;              ///< middle of the overlap
+    Vec3 force_on_particle_n;  ///< normal spring plus the stored shear (friction) force
+  };
+  /// Every particle-wall contact, recomputed from the current state in a separate pass
+  /// (core/src/system_views.cpp); not used by the time step.
+  [[nodiscard]] std::vector<WallContact> wall_contacts() const;
+
  private:
   void rebuild_neighbors();
   void compute_interactions();

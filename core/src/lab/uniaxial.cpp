@@ -154,6 +154,17 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   } else {
     g.initial_radius = mean_radius(s.particles.position_m, g.mantle, g.axis_point);
   }
+  PeakProfileTracker tracker;
+  if (opt.measure_spheres > 0) {
+    const bool cyl = packing.geometry.shape == Shape::Cylinder;
+    const double zmid = 0.5 * (packing.box_min_m.z + packing.box_max_m.z);
+    const double cy = cyl ? packing.box_min_m.y : 0.5 * (packing.box_min_m.y + packing.box_max_m.y);
+    const double x0 = cyl ? packing.box_min_m.x - packing.box_max_m.x : packing.box_min_m.x;
+    const double x1 = cyl ? packing.box_min_m.x + packing.box_max_m.x : packing.box_max_m.x;
+    const double half_y = cyl ? packing.box_max_m.x : 0.5 * (packing.box_max_m.y - packing.box_min_m.y);
+    tracker = PeakProfileTracker(
+        spheres_along({x0, cy, zmid}, {x1, cy, zmid}, opt.measure_spheres, std::min(half_y, 0.5 * h0)));
+  }
   const std::uint64_t start = s.steps;
   double peak = 0.0;
   std::size_t peak_index = 0;
@@ -193,6 +204,7 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
     }
     if (k % opt.sample_every_steps == 0 || k == 1) {
       record(k, strain, stress, ftop, fbot);
+      tracker.sample(s, stress * res.cross_section_m2);
       if (stress >= peak) peak_index = res.curve.size() - 1;
       if (opt.progress && k % 500 == 0)
         opt.progress({strain, stress, peak, static_cast<std::size_t>(res.curve.back().broken_tension + res.curve.back().broken_shear), k});
@@ -226,6 +238,7 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   res.broken_tension = s.bonds.count(BondStatus::BrokenTension);
   res.broken_shear = s.bonds.count(BondStatus::BrokenShear);
   res.breaks = s.bonds.events;
+  res.profile = tracker.at_peak();
   if (opt.keep_final_state) {
     res.final_position_m = s.particles.position_m;
     res.final_velocity_mps = s.particles.velocity_mps;

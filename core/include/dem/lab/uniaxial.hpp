@@ -10,6 +10,7 @@
 
 #include "dem/bonds.hpp"
 #include "dem/genesis.hpp"
+#include "dem/lab/measurement.hpp"
 #include "dem/material.hpp"
 #include "dem/system.hpp"
 #include "dem/vec3.hpp"
@@ -31,6 +32,7 @@ struct UniaxialOptions {
   std::uint64_t bond_seed = 1;         ///< per-bond strength draw
   int threads = 0;                     ///< 0 = all available
   bool keep_final_state = true;
+  int measure_spheres = 0;             ///< spheres along x at mid-height for the stress profile at the peak (0 = none)
   std::function<void(const UniaxialProgress&)> progress;  ///< called about every 500 steps
 };
 
@@ -67,6 +69,7 @@ struct UniaxialResult {
   double mean_coordination = 0.0; ///< bonds per particle at the start
   std::vector<CurvePoint> curve;
   std::vector<BreakEvent> breaks;
+  StressProfile profile;          ///< along x at mid-height at the sample with the largest stress (lab/measurement.hpp)
   std::vector<Vec3> final_position_m, final_velocity_mps;
   std::vector<double> radius_m;
   std::vector<std::array<std::uint32_t, 2>> bond_ends;

@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: MIT
+#include "dem/io/tension_tests_h5.hpp"
+
+#include <vector>
+
+#include "dem/io/record_h5.hpp"
+
+namespace dem::io {
+namespace {
+
+void write_common(hid_t f, const char* schema, const LabRecordContext& c) {
+  write_provenance(f, schema, c.command_line, c.mix, c.seed, c.bulk_density_kg_m3);
+}
+
+// `/curve` of a load-displacement test.
+void write_load_curve(hid_t f, const std::vector<lab::LoadPoint>& curve, const char* side_a, const char* side_b) {
+  h5::Handle cur = h5::create_group(f, "curve");
+  const std::size_t n = curve.size();
+  std::vector<double> disp(n), force(n), stress(n), fa(n), fb(n), t(n);
+  std::vector<std::int64_t> step(n), bt(n), bs(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& c = curve[i];
+    disp[i] = c.displacement_m;
+    force[i] = c.force_n;
+    stress[i] = c.stress_pa;
+    fa[i] = c.force_a_n;
+    fb[i] = c.force_b_n;
+    t[i] = c.time_s;
+    step[i] = static_cast<std::int64_t>(c.step);
+    bt[i] = static_cast<std::int64_t>(c.broken_tension);
+    bs[i] = static_cast<std::int64_t>(c.broken_shear);
+  }
+  h5::write_vector(cur.id(), "displacement_m", disp, "m");
+  h5::write_vector(cur.id(), "force_n", force, "N");
+  h5::write_vector(cur.id(), "stress_pa", stress, "Pa");
+  h5::write_vector(cur.id(), side_a, fa, "N");
+  h5::write_vector(cur.id(), side_b, fb, "N");
+  h5::write_vector(cur.id(), "time_s", t, "s");
+  h5::write_vector(cur.id(), "step", step, "1");
+  h5::write_vector(cur.id(), "broken_tension", bt, "1");
+  h5::write_vector(cur.id(), "broken_shear", bs, "1");
+}
+
+void write_counts(hid_t g, std::size_t particles, std::size_t bonds, std::size_t bt, std::size_t bs, std::uint64_t steps,
+                  std::uint64_t relax, double dt, double wall, int threads, double density) {
+  h5::write_attr(g, "particles", static_cast<std::int64_t>(particles));
+  h5::write_attr(g, "bonds", static_cast<std::int64_t>(bonds));
+  h5::write_attr(g, "bonds_broken_tension", static_cast<std::int64_t>(bt));
+  h5::write_attr(g, "bonds_broken_shear", static_cast<std::int64_t>(bs));
+  h5::write_attr(g, "steps", static_cast<std::int64_t>(steps));
+  h5::write_attr(g, "relax_steps", static_cast<std::int64_t>(relax));
+  h5::write_attr(g, "dt_s", dt);
+  h5::write_attr(g, "wall_seconds", wall);
+  h5::write_attr(g, "threads", static_cast<std::int64_t>(threads));
+  h5::write_attr(g, "particle_density_kg_m3", density);
+}
+
+}  // namespace
+
+void write_profile_group(hid_t f, const lab::StressProfile& p) {
+  if (p.spheres.empty()) return;
+  h5::Handle g = h5::create_group(f, "profile");
+  h5::write_attr(g.id(), "load_n", p.load_n);
+  h5::write_attr(g.id(), "time_s", p.time_s);
+  h5::write_attr(g.id(), "step", static_cast<std::int64_t>(p.step));
+  const std::size_t n = p.spheres.size();
+  std::vector<double> centre, radius, stress, porosity;
+  std::vector<std::int64_t> particles;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& s = p.spheres[k];
+    centre.insert(centre.end(), {s.centre_m.x, s.centre_m.y, s.centre_m.z});
+    radius.push_back(s.radius_m);
+    const auto& m = p.stress[k];
+    stress.insert(stress.end(), m.stress_pa.v.begin(), m.stress_pa.v.end());
+    porosity.push_back(m.porosity);
+    particles.push_back(static_cast<std::int64_t>(m.particles));
+  }
+  h5::write_matrix(g.id(), "centre_m", centre, n, 3, "m");
+  h5::write_vector(g.id(), "radius_m", radius, "m");
+  h5::write_matrix(g.id(), "stress_pa", stress, n, 9, "Pa (row-major 3x3, tension positive)");
+  h5::write_vector(g.id(), "porosity", porosity, "1");
+  h5::write_vector(g.id(), "particles", particles, "1");
+}
+
+void write_brazilian_h5(const std::filesystem::path& path, const LabRecordContext& c, const lab::BrazilianOptions& o,
+                        const lab::BrazilianResult& r) {
+  h5::AtomicPath out(path);
+  {
+    h5::Handle f = h5::create_file(out.tmp());
+    write_common(f.id(), kBrazilianSchema, c);
+    h5::Handle par = h5::create_group(f.id(), "parameters");
+    write_material_attrs(par.id(), *c.material);
+    h5::write_attr(par.id(), "loading_rate_per_s", o.loading_rate_per_s);
+    h5::write_attr(par.id(), "platen_friction", o.platen_friction);
+    h5::write_attr(par.id(), "stop_fraction", o.stop_fraction);
+    h5::write_attr(par.id(), "max_strain", o.max_strain);
+    h5::write_attr(par.id(), "time_step_safety", o.time_step_safety);
+    write_genesis_group(f.id(), *c.genesis, *c.packing);
+
+    h5::Handle sum = h5::create_group(f.id(), "summary");
+    h5::write_attr(sum.id(), "ok", static_cast<std::int64_t>(r.ok));
+    h5::write_attr(sum.id(), "peak_found", static_cast<std::int64_t>(r.peak_found));
+    h5::write_attr(sum.id(), "message", r.message);
+    h5::write_attr(sum.id(), "tensile_strength_pa", r.tensile_strength_pa);
+    h5::write_attr(sum.id(), "peak_force_n", r.peak_force_n);
+    h5::write_attr(sum.id(), "displacement_at_peak_m", r.displacement_at_peak_m);
+    h5::write_attr(sum.id(), "platen_imbalance_at_peak", r.platen_imbalance_at_peak);
+    h5::write_attr(sum.id(), "break_distance_along_load", r.break_distance_along_load);
+    h5::write_attr(sum.id(), "diameter_m", r.diameter_m);
+    h5::write_attr(sum.id(), "thickness_m", r.thickness_m);
+    write_counts(sum.id(), r.particles, r.bonds, r.broken_tension, r.broken_shear, r.steps, r.relax_steps, r.dt_s,
+                 r.wall_seconds, r.threads, r.particle_density_kg_m3);
+    write_load_curve(f.id(), r.curve, "platen_a_force_n", "platen_b_force_n");
+    write_profile_group(f.id(), r.profile);
+    if (!r.profile.spheres.empty()) {
+      // The elastic closed form the profile is compared with, averaged over each sphere, same load.
+      h5::Handle g = h5::open_group(f.id(), "profile");
+      std::vector<double> el;
+      const double cx = c.packing->box_min_m.x, cy = c.packing->box_min_m.y;
+      for (const auto& s : r.profile.spheres) {
+        const auto e = lab::brazilian_elastic_stress_in_sphere(r.profile.load_n, r.diameter_m, r.thickness_m,
+                                                               s.centre_m.x - cx, s.centre_m.y - cy, s.radius_m);
+        el.insert(el.end(), {e.xx, e.yy, e.xy});
+      }
+      h5::write_matrix(g.id(), "elastic_stress_pa", el, r.profile.spheres.size(), 3,
+                       "Pa (xx, yy, xy of the Hertz disc solution averaged over the sphere)");
+    }
+    write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
+                           r.bond_status);
+  }
+  out.commit();
+}
+
+void write_tension_h5(const std::filesystem::path& path, const LabRecordContext& c, const lab::DirectTensionOptions& o,
+                      const lab::DirectTensionResult& r) {
+  h5::AtomicPath out(path);
+  {
+    h5::Handle f = h5::create_file(out.tmp());
+    write_common(f.id(), kTensionSchema, c);
+    h5::Handle par = h5::create_group(f.id(), "parameters");
+    write_material_attrs(par.id(), *c.material);
+    h5::write_attr(par.id(), "strain_rate_per_s", o.strain_rate_per_s);
+    h5::write_attr(par.id(), "grip_layer_diameters", o.grip_layer_diameters);
+    h5::write_attr(par.id(), "stop_fraction", o.stop_fraction);
+    h5::write_attr(par.id(), "max_strain", o.max_strain);
+    h5::write_attr(par.id(), "time_step_safety", o.time_step_safety);
+    write_genesis_group(f.id(), *c.genesis, *c.packing);
+
+    h5::Handle sum = h5::create_group(f.id(), "summary");
+    h5::write_attr(sum.id(), "ok", static_cast<std::int64_t>(r.ok));
+    h5::write_attr(sum.id(), "peak_found", static_cast<std::int64_t>(r.peak_found));
+    h5::write_attr(sum.id(), "message", r.message);
+    h5::write_attr(sum.id(), "tensile_strength_pa", r.tensile_strength_pa);
+    h5::write_attr(sum.id(), "peak_force_n", r.peak_force_n);
+    h5::write_attr(sum.id(), "strain_at_peak", r.strain_at_peak);
+    h5::write_attr(sum.id(), "young_modulus_pa", r.young_modulus_pa);
+    h5::write_attr(sum.id(), "grip_imbalance_at_peak", r.grip_imbalance_at_peak);
+    h5::write_attr(sum.id(), "fracture_position", r.fracture_position);
+    h5::write_attr(sum.id(), "cross_section_m2", r.cross_section_m2);
+    h5::write_attr(sum.id(), "gauge_length_m", r.gauge_length_m);
+    h5::write_attr(sum.id(), "grip_thickness_m", r.grip_thickness_m);
+    h5::write_attr(sum.id(), "grip_particles_bottom", static_cast<std::int64_t>(r.grip_particles_bottom));
+    h5::write_attr(sum.id(), "grip_particles_top", static_cast<std::int64_t>(r.grip_particles_top));
+    write_counts(sum.id(), r.particles, r.bonds, r.broken_tension, r.broken_shear, r.steps, r.relax_steps, r.dt_s,
+                 r.wall_seconds, r.threads, r.particle_density_kg_m3);
+    write_load_curve(f.id(), r.curve, "bottom_grip_force_n", "top_grip_force_n");
+    write_profile_group(f.id(), r.profile);
+    write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
+                           r.bond_status);
+  }
+  out.commit();
+}
+
+}  // namespace dem::io
