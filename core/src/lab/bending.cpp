@@ -227,11 +227,13 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
         opt.progress({c.deflection_m, load, peak, static_cast<std::size_t>(c.broken_tension + c.broken_shear), k});
       }
     }
-    // Failure breaks bonds; a drop without any (the free beam's bounce while it seats on the supports)
-    // is not a post-peak drop.
+    // Failure breaks bonds and opens a crack: the net deflection keeps growing while the load falls. A
+    // drop without breaks (the free beam seating) or with the beam springing back (a particle punched
+    // in under a roller, after which the load recovers) is not the post-peak drop.
     const double initial = res.curve.empty() ? 0.0 : res.curve.front().force_n;
     const bool cracked = !s.bonds.events.empty();
-    if (cracked && peak > 10.0 * std::max(initial, 1e-6) && load < opt.stop_fraction * peak) {
+    const bool opening = !res.curve.empty() && net_sag() - sag0 > res.curve[peak_index].deflection_m;
+    if (cracked && opening && peak > 10.0 * std::max(initial, 1e-6) && load < opt.stop_fraction * peak) {
       res.peak_found = true;
       if (!sample) res.curve.push_back(point(k, load, support));  // the point that stopped the test
       break;
