@@ -431,7 +431,6 @@ int run_simulate(const SimulateFlags& f) {
             {"Young's modulus [GPa]", fixed(r.young_modulus_pa / 1e9, 2)},
             {"Poisson's ratio [-]", fixed(r.poisson_ratio, 3)},
             {"bonds broken tension / shear", std::to_string(r.broken_tension) + " / " + std::to_string(r.broken_shear)},
-            {"breaks: median |x - centre| / R (0 split, 1 platens)", fixed(r.break_distance_along_load, 2)},
             {"platen force imbalance at peak [%]", fixed(100.0 * r.platen_imbalance_at_peak, 2) +
                                                        (r.platen_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
             {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
