@@ -182,6 +182,7 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
   const std::uint64_t start = s.steps;
   double travel = 0.0;
   double peak = 0.0, imbalance = 0.0;
+  std::uint64_t low_steps = 0;  // consecutive steps below the stop fraction
   std::size_t peak_index = 0;
   auto point = [&](std::uint64_t k, double load, double support) {
     BendingPoint c;
@@ -227,13 +228,16 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
         opt.progress({c.deflection_m, load, peak, static_cast<std::size_t>(c.broken_tension + c.broken_shear), k});
       }
     }
-    // Failure breaks bonds and opens a crack: the net deflection keeps growing while the load falls. A
-    // drop without breaks (the free beam seating) or with the beam springing back (a particle punched
-    // in under a roller, after which the load recovers) is not the post-peak drop.
+    // Failure breaks bonds and opens a crack: the net deflection keeps growing while the load stays
+    // down. A drop without breaks (the free beam seating), with the beam springing back (a particle
+    // punched in under a roller) or for less than kRampSteps (the load cell ringing after the first
+    // breaks, ~1 period of the beam) is not the post-peak drop.
     const double initial = res.curve.empty() ? 0.0 : res.curve.front().force_n;
     const bool cracked = !s.bonds.events.empty();
     const bool opening = !res.curve.empty() && net_sag() - sag0 > res.curve[peak_index].deflection_m;
-    if (cracked && opening && peak > 10.0 * std::max(initial, 1e-6) && load < opt.stop_fraction * peak) {
+    const bool down = cracked && opening && peak > 10.0 * std::max(initial, 1e-6) && load < opt.stop_fraction * peak;
+    low_steps = down ? low_steps + 1 : 0;
+    if (low_steps >= kRampSteps) {
       res.peak_found = true;
       if (!sample) res.curve.push_back(point(k, load, support));  // the point that stopped the test
       break;

@@ -45,8 +45,9 @@ struct BendingOptions {
   /// 3-point beam (eps = 6 h delta / L^2). Small enough for the 100 x 100 x 400 mm beam to pass the
   /// quasi-static check (loading time to the peak ~ 15 periods of its first flexural mode).
   double fibre_strain_rate_per_s = 0.02;
-  /// Stop after the peak once the load < stop_fraction * peak, bonds have broken and the net deflection
-  /// exceeds its value at the peak (a crack opening, not a particle punched in under a roller).
+  /// Stop after the peak once the load has stayed < stop_fraction * peak for 3,000 steps, bonds have
+  /// broken and the net deflection exceeds its value at the peak (a crack opening, not a particle
+  /// punched in under a roller, nor the ringing after the first breaks).
   double stop_fraction = 0.5;
   double max_fibre_strain = 0.002; ///< hard stop, roller travel = max * L^2 / (6 h) (reported as "no peak")
   double time_step_safety = 0.5;
