@@ -20,7 +20,7 @@ for s in "${studies[@]}"; do
         --workers 2 --out "$out" --cache-dir "$out/.demcal_cache" --json > "$out/sweep.json" ;;
     sensitivity)
       nice -n 10 "$demcal" sensitivity --mix "Gravel A" --step-percent 25 --seeds 2 --resolution coarse \
-        --params bond_tensile_strength_mpa,bond_cohesion_mpa,bond_friction_angle_deg,contact_friction,contact_modulus_gpa,bond_modulus_gpa,bond_stiffness_ratio \
+        --params bond_tensile_strength_mpa,bond_cohesion_mpa,bond_friction_angle_deg,contact_friction,bond_modulus_gpa,bond_stiffness_ratio \
         --workers 2 --out "$out" --cache-dir "$out/.demcal_cache" --json > "$out/sensitivity.json" ;;
     convergence)
       nice -n 10 "$demcal" convergence --mix "Gravel A" --resolutions 500,1000,2000,4000 --seeds 2 --tol 0.05 \
