@@ -49,7 +49,9 @@ struct BendingOptions {
   /// broken and the net deflection exceeds its value at the peak (a crack opening, not a particle
   /// punched in under a roller, nor the ringing after the first breaks).
   double stop_fraction = 0.5;
-  double max_fibre_strain = 0.002; ///< hard stop, roller travel = max * L^2 / (6 h) (reported as "no peak")
+  /// Hard stop (reported as "no peak"): roller travel = max * L^2 / (6 h). The travel includes the
+  /// indentation at the rollers (~2/3 of it on the coarse 100 mm beam, which had not failed at 0.002).
+  double max_fibre_strain = 0.005;
   double time_step_safety = 0.5;
   std::uint64_t sample_every_steps = 20;
   std::uint64_t bond_seed = 1;
