@@ -55,8 +55,8 @@ header=$(head -n1 "$MIXES")
 mapfile -t MIX_ROWS < <(tail -n +2 "$MIXES" | grep -v '^[[:space:]]*$')
 
 # One calibration; prints the path of its JSON result. Resumes from its history if interrupted.
-calibrate_row() {  # mix sdev_percent first_seed [start]
-  local mix=$1 sdev=$2 first=$3 start_at=${4:-estimator}
+calibrate_row() {  # mix sdev_percent first_seed
+  local mix=$1 sdev=$2 first=$3
   local id
   id="$(echo "$mix" | tr 'A-Z ' 'a-z_')_sd${sdev}_s${first}"
   local json="$OUT/rows/$id.json"
@@ -66,7 +66,7 @@ calibrate_row() {  # mix sdev_percent first_seed [start]
     echo "-- $(date -u +%T) $mix, bond sdev $sdev %, seeds $first-$((first + SEEDS - 1))" | tee -a "$LOG" >&2
     local rc=0
     nice -n "$NICE" "$DEMCAL" calibrate --mix "$mix" --seeds "$SEEDS" --first-seed "$first" --sdev-fraction "$frac" \
-      --start "$start_at" --tol "$TOL" --resolution "$RESOLUTION" --threads "$THREADS" --h5 "$OUT/history/$id.h5" \
+      --start estimator --tol "$TOL" --resolution "$RESOLUTION" --threads "$THREADS" --h5 "$OUT/history/$id.h5" \
       --cache-dir "$OUT/cache" --json $EXTRA >"$json.tmp" 2>>"$LOG" || rc=$?
     if [ "$rc" -ne 0 ] && [ "$rc" -ne 3 ]; then echo "calibration of $mix at sdev $sdev % failed (exit $rc); see $LOG" >&2; exit 1; fi
     mv "$json.tmp" "$json"
@@ -101,22 +101,21 @@ fmt_row() {  # label json table sdev_columns first batch
     '"\($lab),\($table),\(.pb_strength_mpa*10000|round/10000),\($extra),\($first),\($batch),\(.simulated_mpa*10000|round/10000),\(.rel_error*100000|round/100000),\(.evaluations),\(if .converged then 1 else 0 end)"' "$2"
 }
 
-# Effect table first (complete on its own), then the null rows that are not already calibrated. A
-# null row starts from the sigma_pb its mix got at 0 % on the level-0 packings (a start inside the
-# packing scatter; the start changes the path, not the tolerance the result meets).
+# Effect table first (complete on its own), then the null rows that are not already calibrated.
+# Every row starts from the estimator (seed 000 Table 3). Not from the sigma_pb of the mix's 0 % row:
+# a start inside the tolerance is accepted as it is, which would copy the 0 % value into the null
+# row and hide its own packing scatter (a null made easier than the effect table it is compared with).
 effect_csv=() null_csv=()
-declare -A pb0
 all_converged=true
 for row in "${effect_rows[@]}"; do
   IFS='|' read -r name level first batch table <<<"$row"
   json=$(calibrate_row "$name" "$level" "$first")
   [ "$(jq -r .converged "$json")" = true ] || all_converged=false
-  [ "$level" = 0 ] && pb0[$name]=$(jq -r '.pb_strength_mpa*1000|round/1000' "$json")
   effect_csv+=("$(fmt_row "$name / sdev $level %" "$json" "$table" "$level" "$first" "$batch")")
 done
 for row in "${effect_rows[@]}"; do
   IFS='|' read -r name level first batch table <<<"$row"
-  json=$(calibrate_row "$name" 0 "$first" "${pb0[$name]:-estimator}")
+  json=$(calibrate_row "$name" 0 "$first")
   [ "$(jq -r .converged "$json")" = true ] || all_converged=false
   null_csv+=("$(fmt_row "$name / seeds $first-$((first + SEEDS - 1))" "$json" "$table" "0,$level" "$first" "$batch")")
 done
