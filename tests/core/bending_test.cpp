@@ -32,7 +32,7 @@ constexpr double kFibreRate = 0.15;
 constexpr double kSigma = 4e6;  // bond tensile strength of the base case, Pa (c = 0.85 sigma)
 
 class Bending : public ::testing::Test {
- protected:
+ public:
   static void SetUpTestSuite() {
     const auto table = dem::load_mix_table(dem::bundled_mix_table());
     const dem::Mix& mix = table.find("Light N");
@@ -98,13 +98,13 @@ TEST(BeamTheory, ComplianceIsEulerBernoulliPlusTimoshenkoShear) {
 // and nu of a UCS test on the same material. Tolerance 25 %: measured ratio 0.92-1.05 on this beam;
 // a bonded assembly is softer in tension (bonds only) than in compression (bonds + contacts), and a
 // 5-particle-deep beam is far from a continuum, so a closer match would be luck.
-TEST_F(Bending, ElasticDeflectionMatchesBeamTheoryWithTheUcsModulus) {
+void elastic_deflection_matches_beam_theory_with_the_ucs_modulus(const dem::lab::BendingResult& r,
+                                                                  const dem::Packing& cube, double density) {
   dem::lab::UniaxialOptions u;
   u.threads = 1;
   u.keep_final_state = false;
-  const auto ucs = dem::lab::run_uniaxial(*cube_, density_, material(kSigma), u);
+  const auto ucs = dem::lab::run_uniaxial(cube, density, Bending::material(kSigma), u);
   ASSERT_TRUE(ucs.ok) << ucs.message;
-  const auto& r = *base_;
   const double theory = 1.0 / dem::lab::beam_compliance_m_per_n(dem::lab::BendingLayout::ThreePoint, r.span_m, r.width_m,
                                                                   r.height_m, ucs.young_modulus_pa, ucs.poisson_ratio);
   const double euler = 48.0 * ucs.young_modulus_pa * r.width_m * std::pow(r.height_m, 3) / 12.0 / std::pow(r.span_m, 3);
@@ -118,7 +118,8 @@ TEST_F(Bending, ElasticDeflectionMatchesBeamTheoryWithTheUcsModulus) {
 
 // Every failure stress of the bonds doubles, the elastic response is unchanged: a brittle beam's peak
 // load doubles too, up to inertia and the locked-in genesis stress (as for the UCS, specimen_test).
-TEST_F(Bending, PeakLoadScalesWithTheBondStrength) {
+void peak_load_scales_with_the_bond_strength(const dem::lab::BendingResult* base_,
+                                             const dem::lab::BendingResult* strong_) {
   const double ratio = strong_->peak_force_n / base_->peak_force_n;
   std::printf("[ measured ] peak(2 sigma) / peak(sigma) = %.3f (peaks %.1f / %.1f N, f_fl %.2f / %.2f MPa)\n", ratio,
               strong_->peak_force_n, base_->peak_force_n, strong_->flexural_strength_pa / 1e6,
@@ -128,8 +129,7 @@ TEST_F(Bending, PeakLoadScalesWithTheBondStrength) {
 
 // Modulus of rupture from its definition, the crack where the moment is largest, and the test's own
 // quasi-static check (loading-roller force against the support reactions at the peak).
-TEST_F(Bending, FlexuralStrengthFailureLocationAndBalance) {
-  const auto& r = *base_;
+void flexural_strength_failure_location_and_balance(const dem::lab::BendingResult& r) {
   EXPECT_NEAR(r.flexural_strength_pa, 3.0 * r.peak_force_n * r.span_m / (2.0 * r.width_m * r.height_m * r.height_m),
               1e-9 * r.flexural_strength_pa);
   std::printf("[ measured ] failure offset %.1f mm from midspan (span %.0f mm), breaks tension/shear %zu/%zu, "
@@ -142,10 +142,11 @@ TEST_F(Bending, FlexuralStrengthFailureLocationAndBalance) {
 }
 
 // The HDF5 record (schema demcal/bending/1, README) holds what the run returned.
-TEST_F(Bending, Hdf5RecordHoldsTheSummaryAndTheCurve) {
+void hdf5_record_holds_the_summary_and_the_curve(const dem::lab::BendingResult* base_, const dem::Packing* beam_,
+                                                 double density_) {
   const auto path = std::filesystem::temp_directory_path() / ("demcal_bending_" + std::to_string(::getpid()) + ".h5");
   const dem::GenesisOptions genesis;
-  const dem::MaterialParams m = material(kSigma);
+  const dem::MaterialParams m = Bending::material(kSigma);
   const dem::lab::BendingOptions options;
   dem::io::write_bending_h5(path, {"Light N", "test", 1, density_, &genesis, beam_, &m, &options, base_});
   {
@@ -162,9 +163,30 @@ TEST_F(Bending, Hdf5RecordHoldsTheSummaryAndTheCurve) {
   std::filesystem::remove(path);
 }
 
-TEST_F(Bending, ShapeOtherThanPrismIsAnInputError) {
-  dem::Packing cube = *cube_;
-  EXPECT_THROW((void)dem::lab::run_bending(cube, density_, material(kSigma), {}), dem::InputError);
+// One case, so that the packings and runs of the fixture are made once (ctest runs each case alone).
+TEST_F(Bending, ThreePointBeamAgainstBeamTheoryBondStrengthAndItsRecord) {
+  {
+    SCOPED_TRACE("elastic deflection vs Euler-Bernoulli + Timoshenko with the UCS modulus");
+    elastic_deflection_matches_beam_theory_with_the_ucs_modulus(*base_, *cube_, density_);
+  }
+  {
+    SCOPED_TRACE("peak load vs bond strength");
+    peak_load_scales_with_the_bond_strength(base_, strong_);
+  }
+  {
+    SCOPED_TRACE("modulus of rupture, failure location, balance");
+    flexural_strength_failure_location_and_balance(*base_);
+  }
+  {
+    SCOPED_TRACE("HDF5 record");
+    hdf5_record_holds_the_summary_and_the_curve(base_, beam_, density_);
+  }
+}
+
+TEST(BendingInput, ShapeOtherThanPrismIsAnInputError) {
+  dem::Packing cube;  // the shape is checked before anything is built
+  cube.geometry.shape = dem::Shape::Cube;
+  EXPECT_THROW((void)dem::lab::run_bending(cube, 2000.0, Bending::material(kSigma), {}), dem::InputError);
 }
 
 }  // namespace
