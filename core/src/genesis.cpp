@@ -268,7 +268,7 @@ std::vector<std::string> SpecimenGeometry::validate() const {
 std::string packing_key(const std::vector<SieveFraction>& fractions, const GenesisOptions& o) {
   std::ostringstream s;
   s.precision(17);
-  s << "v1|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
+  s << "v2|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
     << to_string(o.resolution) << '|' << o.target_particles.value_or(-1.0) << '|' << o.cutoff_m.value_or(-1.0) << '|'
     << o.max_size_ratio << '|' << o.target_porosity << '|' << o.isotropic_stress_pa << '|' << o.isotropic_tolerance
     << '|' << o.equilibrium_ratio << '|' << o.min_coordination << '|' << o.bond_gap_ratio << '|'
@@ -403,11 +403,13 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   double rmin = *std::min_element(radius.begin(), radius.end());
   s.skin_m = 0.3 * rmin;
 
-  // 1. Radius expansion from half size (masses are those of the final size throughout).
+  // 1. Radius expansion from half size (masses are those of the final size throughout). The growth
+  // of the largest radius counts against the neighbour-list skin like a displacement.
+  const double growth_per_step = 0.5 * rmax / kGrowSteps;
   for (int k = 0; k < kGrowSteps; ++k) {
     const double f = 0.5 + 0.5 * static_cast<double>(k + 1) / kGrowSteps;
     for (std::size_t i = 0; i < count; ++i) s.particles.radius_m[i] = radius[i] * f;
-    if (k % 10 == 0) s.invalidate_neighbors();
+    s.note_radius_growth(growth_per_step);
     s.step();
     check_health(s, "radius expansion");
     if (k % 200 == 0) report("radius expansion", static_cast<double>(k) / kGrowSteps);
@@ -455,7 +457,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   const bool in_band = std::fabs(final_sigma - opt.isotropic_stress_pa) <= opt.isotropic_tolerance * opt.isotropic_stress_pa;
   // Not converged to the strict ratio but at the stress and nearly at rest: accepted, and the achieved
   // ratio is reported with the packing. Anything worse is an error.
-  if (!converged && !(in_band && final_ubf < 10.0 * opt.equilibrium_ratio))
+  if (!converged && !(in_band && final_ubf < 1.5 * opt.equilibrium_ratio))
     throw RunError("genesis: no equilibrium at the isotropic stress after " + std::to_string(kMaxRelaxSteps) +
                    " steps (mean wall stress " + std::to_string(final_sigma / units::kMPa) +
                    " MPa, unbalanced-force ratio " + std::to_string(final_ubf) +

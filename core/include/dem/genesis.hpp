@@ -70,7 +70,7 @@ struct GenesisOptions {
   double target_porosity = 0.36;            ///< of the initial radius expansion
   double isotropic_stress_pa = 0.1e6;       ///< installed with servo walls (Potyondy & Cundall: low)
   double isotropic_tolerance = 0.5;         ///< relative, on the mean wall stress (0.05-0.15 MPa by default)
-  double equilibrium_ratio = 2e-3;          ///< mean unbalanced / mean contact force (10x accepted at the step limit)
+  double equilibrium_ratio = 2e-2;          ///< mean unbalanced / mean contact force (1.5x accepted at the step limit); 2e-2 vs 2e-3 moved the coarse UCS by 0.1-0.8 % (README)
   int min_coordination = 3;                 ///< floaters: particles with fewer bond-able neighbours
   double bond_gap_ratio = 0.1;              ///< bonds across gaps < ratio * smallest diameter (seed 002)
   ContactParams contact;                    ///< stiffness; friction is 0 while compacting, on at rest

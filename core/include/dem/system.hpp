@@ -73,6 +73,8 @@ class System {
   [[nodiscard]] std::size_t active_interaction_count() const;
   /// Forces the broad phase to be redone at the next step (after particles or walls were edited).
   void invalidate_neighbors() { neighbors_valid_ = false; }
+  /// Radii grew by at most dr since the last step: counted like a displacement against the skin.
+  void note_radius_growth(double dr_m) { max_disp_since_rebuild_m_ += dr_m; }
   /// Total force and torque on each particle from the last step (for tests).
   [[nodiscard]] const std::vector<Vec3>& last_force() const { return force_; }
   [[nodiscard]] const std::vector<Vec3>& last_torque() const { return torque_; }
