@@ -28,4 +28,7 @@ read -r _ y_n y_int y_steps y_secs y_ns <<< "$yade_line"
 echo "particles ${dem_n}, threads ${threads}"
 echo "demcal : ${dem_bonds} bonds, ${dem_steps} steps (relaxation + loading to 0.7 x post-peak), ${dem_secs} s -> ${dem_ns} ns per interaction-step"
 echo "YADE   : ${y_int} interactions, ${y_steps} steps, ${y_secs} s -> ${y_ns} ns per interaction-step"
-python3 -c "print(f'ratio YADE / demcal = {$y_ns / $dem_ns:.2f}')"
+python3 -c "print(f'ratio YADE / demcal = {$y_ns / $dem_ns:.2f} per interaction-step (each code counts its own interactions: demcal its bonds, YADE every interaction in its list)')"
+# Per step on the same packing: independent of how each code counts its interactions. demcal's time
+# includes the specimen set-up (bond installation, time step) and the curve recording.
+python3 -c "d = 1e6 * $dem_secs / $dem_steps; y = 1e6 * $y_secs / $y_steps; print(f'per step on the same packing: demcal {d:.0f} us, YADE {y:.0f} us, ratio {y / d:.2f}')"
