@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/history.hpp"
+#include "support/cli_run.hpp"
 #include "dem/mix.hpp"
 #include "estimator/dataset.hpp"
 #include "estimator/params_io.hpp"
@@ -33,10 +34,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
+using demcal::test::CliRun;
+using demcal::test::slurp;
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("demcal_calib_cli_" + std::to_string(::getpid())) / name;
@@ -45,25 +44,8 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Runs demcal in `dir` with `args` (shell syntax).
-CliRun demcal(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.string() + "' && '" + DEMCAL_BINARY + "' " + args + " >'" + out.string() +
-                          "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+CliRun demcal(const fs::path& dir, const std::string& args) { return demcal::test::demcal_in(dir, args); }
 
 json parse_one_object(const std::string& text) {
   json j = json::parse(text);  // throws on anything but exactly one JSON value

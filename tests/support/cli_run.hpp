@@ -53,4 +53,19 @@ inline CliRun demcal(const std::string& args, const std::string& tag = "cli") {
   return r;
 }
 
+/// Runs `demcal <args>` with `dir` as the working directory; stdout/stderr are kept in `dir`.
+inline CliRun demcal_in(const std::filesystem::path& dir, const std::string& args) {
+  const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = "cd '" + dir.string() + "' && '" + DEMCAL_BINARY + "' " + args + " >'" + out.string() +
+                          "' 2>'" + err.string() + "'";
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
 }  // namespace demcal::test
