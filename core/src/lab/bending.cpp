@@ -14,7 +14,6 @@
 namespace dem::lab {
 namespace {
 
-constexpr std::uint64_t kMaxRelaxSteps = 3000;
 // The loading speed rises linearly over this many steps: local damping does not act on the free beam's
 // rigid-body motion, so rollers starting at full speed throw the beam about; a ramp longer than the
 // bounce on the roller contacts (~1,000 steps here) seats it quasi-statically.
@@ -142,13 +141,8 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
     res.ok = false;
     res.message = "bending test (" + stage + "): " + s.health().message;
   };
-  while (s.steps < kMaxRelaxSteps) {  // the packing's locked-in forces relax in the free beam
-    if (!s.step()) {
-      fail("relaxation");
-      break;
-    }
-    if (s.steps % 100 == 0 && s.unbalanced_force_ratio() < 1e-3) break;
-  }
+  // The packing's locked-in forces relax in the free beam.
+  if (!relax_specimen(s)) fail("relaxation");
   res.relax_steps = s.steps;
   for (std::size_t i = 0; i < s.particles.size(); ++i) {  // at rest before the rollers touch it
     s.particles.velocity_mps[i] = {};

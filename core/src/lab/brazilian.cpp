@@ -13,7 +13,6 @@
 namespace dem::lab {
 namespace {
 
-constexpr std::uint64_t kMaxRelaxSteps = 3000;
 
 }  // namespace
 
@@ -110,13 +109,7 @@ BrazilianResult run_brazilian(const Packing& packing, double bulk_density, const
     res.message = "brazilian test (" + stage + "): " + s.health().message;
   };
   // Relaxation after the vessel is gone (platens fixed), as in the uniaxial test.
-  while (s.steps < kMaxRelaxSteps) {
-    if (!s.step()) {
-      fail("relaxation");
-      break;
-    }
-    if (s.steps % 100 == 0 && s.unbalanced_force_ratio() < 1e-3) break;
-  }
+  if (!relax_specimen(s)) fail("relaxation");
   res.relax_steps = s.steps;
 
   const double d0 = s.walls[1].point_m.x - s.walls[0].point_m.x;

@@ -13,7 +13,6 @@
 namespace dem::lab {
 namespace {
 
-constexpr std::uint64_t kMaxRelaxSteps = 3000;
 
 // Force the specimen exerts on a grip along +z: the sum of the interaction forces on its particles
 // (those between two particles of the same grip cancel).
@@ -82,13 +81,7 @@ DirectTensionResult run_direct_tension(const Packing& packing, double bulk_densi
     res.message = "tension test (" + stage + "): " + s.health().message;
   };
   // Relaxation after the vessel is gone, grips held still.
-  while (s.steps < kMaxRelaxSteps) {
-    if (!s.step()) {
-      fail("relaxation");
-      break;
-    }
-    if (s.steps % 100 == 0 && s.unbalanced_force_ratio() < 1e-3) break;
-  }
+  if (!relax_specimen(s)) fail("relaxation");
   res.relax_steps = s.steps;
 
   const double v = 0.5 * opt.strain_rate_per_s * res.gauge_length_m;

@@ -102,6 +102,14 @@ System make_bonded_specimen(const Packing& packing, double bulk_density, const M
   return s;
 }
 
+bool relax_specimen(System& s) {
+  while (s.steps < kMaxRelaxSteps) {
+    if (!s.step()) return false;
+    if (s.steps % 100 == 0 && s.unbalanced_force_ratio() < 1e-3) break;
+  }
+  return true;
+}
+
 UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const MaterialParams& material,
                             const UniaxialOptions& opt) {
   material.require_valid();
@@ -132,13 +140,7 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
     res.message = "uniaxial test (" + stage + "): " + s.health().message;
   };
   // Relaxation after the lateral walls are gone (platens fixed).
-  while (s.steps < kMaxRelaxSteps) {
-    if (!s.step()) {
-      fail("relaxation");
-      break;
-    }
-    if (s.steps % 100 == 0 && s.unbalanced_force_ratio() < 1e-3) break;
-  }
+  if (!relax_specimen(s)) fail("relaxation");
   res.relax_steps = s.steps;
 
   const Gauge gauge = make_gauge(packing);

@@ -81,6 +81,11 @@ struct UniaxialResult {
 [[nodiscard]] dem::System make_bonded_specimen(const Packing& packing, double bulk_density_kg_m3,
                                           const MaterialParams& material, std::uint64_t bond_seed, int threads);
 
+/// Relaxation of a specimen before loading (vessel removed, platens/grips held still): steps until
+/// the unbalanced-force ratio is below 1e-3 (checked every 100 steps) or 3,000 steps have run.
+/// Returns false when the system failed (s.health() says why).
+[[nodiscard]] bool relax_specimen(dem::System& s);
+
 /// Runs the test on a packing; bulk density sets the particle density (mass = rho_bulk * V).
 /// A numerical failure is returned as ok == false with a message naming the likely cause.
 [[nodiscard]] UniaxialResult run_uniaxial(const Packing& packing, double bulk_density_kg_m3,
