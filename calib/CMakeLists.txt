@@ -1,4 +1,5 @@
-# dem::calib — per-mix bond-strength calibration (issue 4): UCS tasks and the executor, the search
+# dem::calib — per-mix bond-strength calibration (issue 4) and multi-property calibration
+# (properties.cpp, issue 6: E_bar, kn/ks to E, nu; sigma_c, c to UCS, tensile strength): lab tasks and the executor, the search
 # (the only target that links NLopt), history files, the savings campaign and its report; the
 # virtual-laboratory studies (issue 6: sweep, one-at-a-time sensitivity, resolution convergence) in study/.
 add_library(demcal_calib
@@ -9,6 +10,8 @@ add_library(demcal_calib
   src/calibrate.cpp
   src/history.cpp
   src/savings.cpp
+  src/properties.cpp
+  src/properties_h5.cpp
   src/study/parameter.cpp
   src/study/runs.cpp
   src/study/output.cpp
@@ -20,5 +23,5 @@ add_library(dem::calib ALIAS demcal_calib)
 target_include_directories(demcal_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(demcal_calib
   PUBLIC dem::core dem::io dem::estimator
-  PRIVATE dem::plot NLopt::nlopt nlohmann_json::nlohmann_json demcal_warnings)
+  PRIVATE dem::plot NLopt::nlopt Eigen3::Eigen nlohmann_json::nlohmann_json demcal_warnings)
 target_compile_definitions(demcal_calib PRIVATE DEMCAL_GIT_REV="${DEMCAL_GIT_REV}")

@@ -7,6 +7,7 @@ add_executable(demcal
   commands/discover.cpp
   commands/calibrate.cpp
   commands/savings.cpp
+  commands/calibrate_properties.cpp
   commands/sweep.cpp
   commands/sensitivity.cpp
   commands/convergence.cpp

@@ -17,6 +17,8 @@ void add_estimator_command(CLI::App& app, CommandContext& ctx);
 void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx);
 void add_calibrate_command(CLI::App& app, CommandContext& ctx);
 void add_savings_command(CLI::App& app, CommandContext& ctx);
+/// Multi-property calibration (issue 6): cli/commands/calibrate_properties.cpp over calib/properties.hpp.
+void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx);
 /// Virtual laboratory (issue 6): cli/commands/{sweep,sensitivity,convergence}.cpp over calib/study/.
 void add_sweep_command(CLI::App& app, CommandContext& ctx);
 void add_sensitivity_command(CLI::App& app, CommandContext& ctx);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   demcal::cli::add_estimator_command(app, ctx);
   demcal::cli::add_calibrate_command(app, ctx);
   demcal::cli::add_savings_command(app, ctx);
+  demcal::cli::add_calibrate_properties_command(app, ctx);
   demcal::cli::add_sweep_command(app, ctx);
   demcal::cli::add_sensitivity_command(app, ctx);
   demcal::cli::add_convergence_command(app, ctx);

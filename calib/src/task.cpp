@@ -94,6 +94,9 @@ json genesis_json(const dem::GenesisOptions& g) {
   return {{"shape", std::string(dem::to_string(g.geometry.shape))},
           {"width_m", g.geometry.width_m},
           {"height_m", g.geometry.height_m},
+          {"depth_m", g.geometry.depth_m},
+          {"void_count", g.geometry.void_count},
+          {"void_diameter_m", g.geometry.void_diameter_m},
           {"resolution", std::string(dem::to_string(g.resolution))},
           {"target_particles", optional_json(g.target_particles)},
           {"cutoff_m", optional_json(g.cutoff_m)},
@@ -112,9 +115,14 @@ json genesis_json(const dem::GenesisOptions& g) {
 dem::GenesisOptions genesis_from(const json& j) {
   dem::GenesisOptions g;
   const std::string shape = j.at("shape");
-  g.geometry.shape = shape == "cylinder" ? dem::Shape::Cylinder : dem::Shape::Cube;
+  const auto parsed_shape = dem::parse_shape(shape);
+  if (!parsed_shape) throw dem::InputError("task JSON: unknown shape '" + shape + "'");
+  g.geometry.shape = *parsed_shape;
   g.geometry.width_m = j.at("width_m");
   g.geometry.height_m = j.at("height_m");
+  g.geometry.depth_m = j.at("depth_m");
+  g.geometry.void_count = j.at("void_count");
+  g.geometry.void_diameter_m = j.at("void_diameter_m");
   const auto r = dem::parse_resolution(j.at("resolution").get<std::string>());
   if (!r) throw dem::InputError("task JSON: unknown resolution");
   g.resolution = *r;
@@ -153,9 +161,66 @@ dem::lab::UniaxialOptions uniaxial_from(const json& j) {
   return u;
 }
 
+json brazilian_json(const dem::lab::BrazilianOptions& b) {
+  return {{"loading_rate_per_s", b.loading_rate_per_s}, {"platen_friction", b.platen_friction},
+          {"stop_fraction", b.stop_fraction},           {"max_strain", b.max_strain},
+          {"time_step_safety", b.time_step_safety},     {"sample_every_steps", b.sample_every_steps},
+          {"bond_seed", b.bond_seed},                   {"threads", b.threads},
+          {"keep_final_state", b.keep_final_state},     {"measure_spheres", b.measure_spheres}};
+}
+
+dem::lab::BrazilianOptions brazilian_from(const json& j) {
+  dem::lab::BrazilianOptions b;
+  b.loading_rate_per_s = j.at("loading_rate_per_s");
+  b.platen_friction = j.at("platen_friction");
+  b.stop_fraction = j.at("stop_fraction");
+  b.max_strain = j.at("max_strain");
+  b.time_step_safety = j.at("time_step_safety");
+  b.sample_every_steps = j.at("sample_every_steps");
+  b.bond_seed = j.at("bond_seed");
+  b.threads = j.at("threads");
+  b.keep_final_state = j.at("keep_final_state");
+  b.measure_spheres = j.at("measure_spheres");
+  return b;
+}
+
+json tension_json(const dem::lab::DirectTensionOptions& t) {
+  return {{"strain_rate_per_s", t.strain_rate_per_s}, {"grip_layer_diameters", t.grip_layer_diameters},
+          {"stop_fraction", t.stop_fraction},         {"max_strain", t.max_strain},
+          {"time_step_safety", t.time_step_safety},   {"sample_every_steps", t.sample_every_steps},
+          {"bond_seed", t.bond_seed},                 {"threads", t.threads},
+          {"keep_final_state", t.keep_final_state},   {"measure_spheres", t.measure_spheres}};
+}
+
+dem::lab::DirectTensionOptions tension_from(const json& j) {
+  dem::lab::DirectTensionOptions t;
+  t.strain_rate_per_s = j.at("strain_rate_per_s");
+  t.grip_layer_diameters = j.at("grip_layer_diameters");
+  t.stop_fraction = j.at("stop_fraction");
+  t.max_strain = j.at("max_strain");
+  t.time_step_safety = j.at("time_step_safety");
+  t.sample_every_steps = j.at("sample_every_steps");
+  t.bond_seed = j.at("bond_seed");
+  t.threads = j.at("threads");
+  t.keep_final_state = j.at("keep_final_state");
+  t.measure_spheres = j.at("measure_spheres");
+  return t;
+}
+
+LabTest lab_test_from(const json& j) {
+  const auto t = parse_lab_test(j.get<std::string>());
+  if (!t) throw dem::InputError("task JSON: unknown test '" + j.get<std::string>() + "'");
+  return *t;
+}
+
 json standin_json(const StandInLaw& s) {
   return {{"reference_bond_pa", s.reference_bond_pa}, {"reference_peak_pa", s.reference_peak_pa},
           {"exponent", s.exponent},   {"packing_spread", s.packing_spread},
+          {"reference_cohesion_ratio", s.reference_cohesion_ratio}, {"cohesion_exponent", s.cohesion_exponent},
+          {"reference_tensile_pa", s.reference_tensile_pa}, {"tensile_cohesion_exponent", s.tensile_cohesion_exponent},
+          {"reference_modulus_pa", s.reference_modulus_pa}, {"reference_stiffness_ratio", s.reference_stiffness_ratio},
+          {"reference_young_pa", s.reference_young_pa}, {"young_ratio_exponent", s.young_ratio_exponent},
+          {"reference_poisson", s.reference_poisson}, {"poisson_ratio_exponent", s.poisson_ratio_exponent},
           {"fail_below_pa", s.fail_below_pa}, {"fail_genesis_seed", s.fail_genesis_seed},
           {"delay_s", s.delay_s}, {"particles", s.particles}};
 }
@@ -166,6 +231,16 @@ StandInLaw standin_from(const json& j) {
   s.reference_peak_pa = j.at("reference_peak_pa");
   s.exponent = j.at("exponent");
   s.packing_spread = j.at("packing_spread");
+  s.reference_cohesion_ratio = j.at("reference_cohesion_ratio");
+  s.cohesion_exponent = j.at("cohesion_exponent");
+  s.reference_tensile_pa = j.at("reference_tensile_pa");
+  s.tensile_cohesion_exponent = j.at("tensile_cohesion_exponent");
+  s.reference_modulus_pa = j.at("reference_modulus_pa");
+  s.reference_stiffness_ratio = j.at("reference_stiffness_ratio");
+  s.reference_young_pa = j.at("reference_young_pa");
+  s.young_ratio_exponent = j.at("young_ratio_exponent");
+  s.reference_poisson = j.at("reference_poisson");
+  s.poisson_ratio_exponent = j.at("poisson_ratio_exponent");
   s.fail_below_pa = j.at("fail_below_pa");
   s.fail_genesis_seed = j.at("fail_genesis_seed");
   s.delay_s = j.at("delay_s");
@@ -289,6 +364,81 @@ PackingLookup find_or_make_packing(const UcsTask& t, int threads) {
   return out;
 }
 
+// The stand-in laws (StandInLaw in task.hpp).
+void run_standin(const UcsTask& t, const dem::Packing& packing, UcsOutcome& out) {
+  const StandInLaw& law = t.standin;
+  const auto& b = t.material.bond;
+  if (law.delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(law.delay_s));
+  if (b.tensile_strength_pa < law.fail_below_pa) {
+    out.ok = false;
+    out.message = "stand-in: simulated divergence (sigma_pb below fail_below_pa)";
+    return;
+  }
+  const double f = 1.0 + law.packing_spread * standin_packing_factor(packing);
+  const double strength = std::pow(b.tensile_strength_pa / law.reference_bond_pa, law.exponent);
+  const double rho = b.cohesion_pa / b.tensile_strength_pa / law.reference_cohesion_ratio;
+  const double kappa = b.stiffness_ratio / law.reference_stiffness_ratio;
+  if (t.test == LabTest::Uniaxial)
+    out.peak_stress_pa = law.reference_peak_pa * strength * std::pow(rho, law.cohesion_exponent) * f;
+  else
+    out.peak_stress_pa = law.reference_tensile_pa * strength * std::pow(rho, law.tensile_cohesion_exponent) * f;
+  if (t.test != LabTest::Brazilian)
+    out.young_modulus_pa = law.reference_young_pa * (b.effective_modulus_pa / law.reference_modulus_pa) *
+                           std::pow(kappa, law.young_ratio_exponent) * f;
+  if (t.test == LabTest::Uniaxial) out.poisson_ratio = law.reference_poisson * std::pow(kappa, law.poisson_ratio_exponent) * f;
+  out.ok = std::isfinite(out.peak_stress_pa) && out.peak_stress_pa > 0.0 && std::isfinite(out.young_modulus_pa);
+  out.peak_found = out.ok;
+  if (!out.ok) out.message = "stand-in: non-finite strength";
+}
+
+// Copies what every lab result has (ok, message, counts) into the outcome.
+template <class Result>
+void copy_common(const Result& r, double strength_pa, UcsOutcome& out) {
+  out.ok = r.ok && std::isfinite(strength_pa) && strength_pa > 0.0;
+  out.message = r.message;
+  if (r.ok && !out.ok) out.message = "no positive peak stress (" + std::to_string(strength_pa) + " Pa)";
+  out.peak_stress_pa = strength_pa;
+  out.peak_found = r.peak_found;
+  out.particles = r.particles;
+  out.bonds = r.bonds;
+  out.broken_tension = r.broken_tension;
+  out.broken_shear = r.broken_shear;
+  out.steps = r.steps;
+}
+
+void run_dem_uniaxial(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
+  dem::lab::UniaxialOptions u = t.uniaxial;
+  u.threads = threads;
+  u.progress = nullptr;
+  u.keep_final_state = false;
+  const dem::lab::UniaxialResult r = dem::lab::run_uniaxial(packing, t.density_kg_m3, t.material, u);
+  copy_common(r, r.peak_stress_pa, out);
+  out.strain_at_peak = r.strain_at_peak;
+  out.young_modulus_pa = r.young_modulus_pa;
+  out.poisson_ratio = r.poisson_ratio;
+}
+
+void run_dem_brazilian(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
+  dem::lab::BrazilianOptions o = t.brazilian;
+  o.threads = threads;
+  o.progress = nullptr;
+  o.keep_final_state = false;
+  const dem::lab::BrazilianResult r = dem::lab::run_brazilian(packing, t.density_kg_m3, t.material, o);
+  copy_common(r, r.tensile_strength_pa, out);
+  out.strain_at_peak = r.diameter_m > 0.0 ? r.displacement_at_peak_m / r.diameter_m : 0.0;
+}
+
+void run_dem_tension(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
+  dem::lab::DirectTensionOptions o = t.tension;
+  o.threads = threads;
+  o.progress = nullptr;
+  o.keep_final_state = false;
+  const dem::lab::DirectTensionResult r = dem::lab::run_direct_tension(packing, t.density_kg_m3, t.material, o);
+  copy_common(r, r.tensile_strength_pa, out);
+  out.strain_at_peak = r.strain_at_peak;
+  out.young_modulus_pa = r.young_modulus_pa;
+}
+
 }  // namespace
 
 std::optional<Backend> parse_backend(std::string_view s) {
@@ -299,6 +449,22 @@ std::optional<Backend> parse_backend(std::string_view s) {
 
 std::string_view to_string(Backend b) { return b == Backend::Dem ? "dem" : "standin"; }
 
+std::optional<LabTest> parse_lab_test(std::string_view s) {
+  if (s == "uniaxial") return LabTest::Uniaxial;
+  if (s == "brazilian") return LabTest::Brazilian;
+  if (s == "tension") return LabTest::DirectTension;
+  return std::nullopt;
+}
+
+std::string_view to_string(LabTest t) {
+  switch (t) {
+    case LabTest::Uniaxial: return "uniaxial";
+    case LabTest::Brazilian: return "brazilian";
+    case LabTest::DirectTension: return "tension";
+  }
+  return "?";
+}
+
 std::vector<std::string> StandInLaw::validate() const {
   std::vector<std::string> e;
   auto positive = [&](const char* name, double v) {
@@ -307,6 +473,17 @@ std::vector<std::string> StandInLaw::validate() const {
   positive("reference_bond_pa", reference_bond_pa);
   positive("reference_peak_pa", reference_peak_pa);
   positive("exponent", exponent);
+  positive("reference_cohesion_ratio", reference_cohesion_ratio);
+  positive("reference_tensile_pa", reference_tensile_pa);
+  positive("reference_modulus_pa", reference_modulus_pa);
+  positive("reference_stiffness_ratio", reference_stiffness_ratio);
+  positive("reference_young_pa", reference_young_pa);
+  positive("reference_poisson", reference_poisson);
+  for (const auto& [name, v] : {std::pair<const char*, double>{"cohesion_exponent", cohesion_exponent},
+                                {"tensile_cohesion_exponent", tensile_cohesion_exponent},
+                                {"young_ratio_exponent", young_ratio_exponent},
+                                {"poisson_ratio_exponent", poisson_ratio_exponent}})
+    if (!(std::isfinite(v) && std::fabs(v) <= 5.0)) e.push_back(std::string("standin.") + name + " must be in [-5, 5]");
   if (!(packing_spread >= 0.0 && packing_spread <= 0.5))
     e.push_back("standin.packing_spread = " + std::to_string(packing_spread) + " outside [0, 0.5]");
   if (!(fail_below_pa >= 0.0)) e.push_back("standin.fail_below_pa must be >= 0");
@@ -342,40 +519,15 @@ UcsOutcome run_ucs_task(const UcsTask& t, int threads) noexcept {
     out.packing_genesis_seconds = found.packing.wall_seconds;
     out.particles = found.packing.radius_m.size();
     const auto t1 = Clock::now();
-    const double sigma = t.material.bond.tensile_strength_pa;
+    out.test = t.test;
     if (t.backend == Backend::StandIn) {
-      const StandInLaw& law = t.standin;
-      if (law.delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(law.delay_s));
-      if (sigma < law.fail_below_pa) {
-        out.ok = false;
-        out.message = "stand-in: simulated divergence (sigma_pb below fail_below_pa)";
-      } else {
-        const double u = standin_packing_factor(found.packing);
-        out.peak_stress_pa = law.reference_peak_pa * std::pow(sigma / law.reference_bond_pa, law.exponent) *
-                             (1.0 + law.packing_spread * u);
-        out.ok = std::isfinite(out.peak_stress_pa) && out.peak_stress_pa > 0.0;
-        out.peak_found = out.ok;
-        if (!out.ok) out.message = "stand-in: non-finite strength";
-      }
+      run_standin(t, found.packing, out);
     } else {
-      dem::lab::UniaxialOptions u = t.uniaxial;
-      u.threads = threads;
-      u.progress = nullptr;
-      u.keep_final_state = false;
-      const dem::lab::UniaxialResult r = dem::lab::run_uniaxial(found.packing, t.density_kg_m3, t.material, u);
-      out.ok = r.ok && std::isfinite(r.peak_stress_pa) && r.peak_stress_pa > 0.0;
-      out.message = r.message;
-      if (r.ok && !out.ok) out.message = "no positive peak stress (" + std::to_string(r.peak_stress_pa) + " Pa)";
-      out.peak_stress_pa = r.peak_stress_pa;
-      out.peak_found = r.peak_found;
-      out.strain_at_peak = r.strain_at_peak;
-      out.young_modulus_pa = r.young_modulus_pa;
-      out.poisson_ratio = r.poisson_ratio;
-      out.particles = r.particles;
-      out.bonds = r.bonds;
-      out.broken_tension = r.broken_tension;
-      out.broken_shear = r.broken_shear;
-      out.steps = r.steps;
+      switch (t.test) {
+        case LabTest::Uniaxial: run_dem_uniaxial(t, found.packing, threads, out); break;
+        case LabTest::Brazilian: run_dem_brazilian(t, found.packing, threads, out); break;
+        case LabTest::DirectTension: run_dem_tension(t, found.packing, threads, out); break;
+      }
     }
     out.ucs_seconds = seconds_since(t1);
     if (!found.warning.empty()) out.message += (out.message.empty() ? "" : "; ") + found.warning;
@@ -396,7 +548,10 @@ std::string to_json(const UcsTask& t) {
                {"density_kg_m3", t.density_kg_m3},
                {"genesis", genesis_json(t.genesis)},
                {"material", material_json(t.material)},
+               {"test", std::string(to_string(t.test))},
                {"uniaxial", uniaxial_json(t.uniaxial)},
+               {"brazilian", brazilian_json(t.brazilian)},
+               {"tension", tension_json(t.tension)},
                {"cache_dir", t.cache_dir.string()},
                {"backend", std::string(to_string(t.backend))},
                {"standin", standin_json(t.standin)}});
@@ -411,7 +566,10 @@ UcsTask task_from_json(std::string_view text) {
     t.density_kg_m3 = j.at("density_kg_m3");
     t.genesis = genesis_from(j.at("genesis"));
     t.material = material_from(j.at("material"));
+    t.test = lab_test_from(j.at("test"));
     t.uniaxial = uniaxial_from(j.at("uniaxial"));
+    t.brazilian = brazilian_from(j.at("brazilian"));
+    t.tension = tension_from(j.at("tension"));
     t.cache_dir = j.at("cache_dir").get<std::string>();
     const auto b = parse_backend(j.at("backend").get<std::string>());
     if (!b) throw dem::InputError("task JSON: unknown backend");
@@ -426,6 +584,7 @@ UcsTask task_from_json(std::string_view text) {
 std::string to_json(const UcsOutcome& o) {
   return dump({{"ok", o.ok},
                {"message", o.message},
+               {"test", std::string(to_string(o.test))},
                {"peak_stress_pa", o.peak_stress_pa},
                {"peak_found", o.peak_found},
                {"strain_at_peak", o.strain_at_peak},
@@ -450,6 +609,7 @@ UcsOutcome outcome_from_json(std::string_view text) {
     UcsOutcome o;
     o.ok = j.at("ok");
     o.message = j.at("message");
+    o.test = lab_test_from(j.at("test"));
     o.peak_stress_pa = j.at("peak_stress_pa");
     o.peak_found = j.at("peak_found");
     o.strain_at_peak = j.at("strain_at_peak");

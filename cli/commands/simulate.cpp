@@ -332,6 +332,8 @@ int run_simulate(const SimulateFlags& f) {
   if (f.threads < 0) throw dem::InputError("--threads: must be >= 0");
   cfg.material = dem::with_bond_strength(cfg.material, *cfg.pb_strength_pa);
   if (cfg.cohesion_ratio) cfg.material.bond.cohesion_pa = *cfg.cohesion_ratio * *cfg.pb_strength_pa;
+  // An absolute cohesion is kept as given (with_bond_strength would rescale it by sigma_pb / default sigma_c).
+  if (cfg.cohesion_pa) cfg.material.bond.cohesion_pa = *cfg.cohesion_pa;
   cfg.material.require_valid();
   if (!f.h5.empty()) dem::h5::AtomicPath probe(f.h5);  // fail early on an unwritable output
   if (!f.packing_out.empty()) dem::h5::AtomicPath probe(f.packing_out);

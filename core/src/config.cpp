@@ -136,7 +136,7 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
     set(m.bond.moment_factor, r.number(*t, "bond.", "moment_factor", 0, 1));
     if (auto v = r.number(*t, "bond.", "tensile_strength_mpa", 0, 1e5, true)) c.pb_strength_pa = *v * units::kMPa;
     set(m.bond.tensile_sdev_fraction, r.number(*t, "bond.", "tensile_sdev_fraction", 0, 10));
-    set(m.bond.cohesion_pa, r.number(*t, "bond.", "cohesion_mpa", 0, 1e5, true), units::kMPa);
+    if (auto v = r.number(*t, "bond.", "cohesion_mpa", 0, 1e5, true)) c.cohesion_pa = m.bond.cohesion_pa = *v * units::kMPa;
     if (t->get("cohesion_mpa") && t->get("cohesion_ratio"))
       r.fail(*t->get("cohesion_ratio"), "bond.cohesion_ratio", "give cohesion_mpa or cohesion_ratio, not both");
     c.cohesion_ratio = r.number(*t, "bond.", "cohesion_ratio", 0, 100, true);

@@ -83,4 +83,20 @@ TEST(SimulateCli, ConfigFileUnknownKeyNamesLine) {
   EXPECT_NE(r.err.find("bond.strenght"), std::string::npos) << r.err;
 }
 
+// [bond] cohesion_mpa is an absolute cohesion: it used to be rescaled by sigma_pb / default sigma_c
+// (c = 0.85 * 10 MPa given explicitly came out as 10.625 MPa). The default ratio is 0.85, so the
+// explicit value must give the run of the default bit for bit, and another value another run.
+TEST(SimulateCli, ConfigCohesionIsTakenAsGiven) {
+  const fs::path dir = demcal::test::temp_dir("sim_coh");
+  auto peak = [&](const std::string& bond_extra) {
+    const fs::path cfg = demcal::test::write_file(dir / "c.toml", "mix = \"Light N\"\n[bond]\ntensile_strength_mpa = 10\n" + bond_extra);
+    const auto r = demcal("simulate --json --config '" + cfg.string() + "'" + kSmall);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out).at("peak_stress_mpa").get<double>();
+  };
+  const double implicit = peak("");
+  EXPECT_EQ(peak("cohesion_mpa = 8.5\n"), implicit);
+  EXPECT_NE(peak("cohesion_mpa = 12.5\n"), implicit);
+}
+
 }  // namespace

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// One virtual uniaxial compression (UCS) run as plain data: the unit of work every calibration
-/// loop hands to an Executor (executor.hpp). A task names the mix, the packing seed, the genesis
-/// options, the material (with the trial bond strength already set) and the loading options; it
-/// carries no closures, so it can be serialised (to_json/from_json below) and run in another
-/// process (an MPI executor later) with the same result.
+/// One virtual lab run as plain data: the unit of work every calibration loop hands to an Executor
+/// (executor.hpp). Usually a uniaxial compression (UCS) run, hence the name; a task can also run a
+/// Brazilian or a direct-tension test (`test`), which the multi-property calibration needs
+/// (properties.hpp). A task names the mix, the packing seed, the genesis options, the material
+/// (with the trial micro-parameters already set) and the loading options; it carries no closures,
+/// so it can be serialised (to_json/from_json below) and run in another process (an MPI executor
+/// later) with the same result.
 ///
 /// Packing reuse: the genesis of a packing depends only on the grading and GenesisOptions (not on
 /// bond strengths or density), so run_ucs_task() looks the packing up in `cache_dir` by
@@ -19,6 +21,8 @@
 #include <vector>
 
 #include "dem/genesis.hpp"
+#include "dem/lab/brazilian.hpp"
+#include "dem/lab/direct_tension.hpp"
 #include "dem/lab/uniaxial.hpp"
 #include "dem/material.hpp"
 #include "dem/mix.hpp"
@@ -33,11 +37,27 @@ enum class Backend {
 [[nodiscard]] std::optional<Backend> parse_backend(std::string_view s);  ///< dem|standin
 [[nodiscard]] std::string_view to_string(Backend b);
 
-/// Cheap deterministic stand-in for the DEM with a known monotone strength law:
-///   peak = reference_peak_pa * (sigma_pb / reference_bond_pa)^exponent * (1 + packing_spread * u)
-/// where u in [-1, 1] is a fixed function of the (synthetic) packing, so each seed has its own
-/// strength, as random packings do. exponent 1 would be the exact proportionality of a bonded
-/// model; the default 0.92 keeps the ratio update from being exact so the loop has work to do.
+/// Which virtual lab test a task runs; its outcome's peak_stress_pa is that test's strength.
+enum class LabTest {
+  Uniaxial,      ///< dem::lab::run_uniaxial: compressive strength, E, nu
+  Brazilian,     ///< dem::lab::run_brazilian: sigma_t = 2F / (pi D t) (needs a cylinder packing)
+  DirectTension  ///< dem::lab::run_direct_tension: sigma_t = F / A, E in tension
+};
+[[nodiscard]] std::optional<LabTest> parse_lab_test(std::string_view s);  ///< uniaxial|brazilian|tension
+[[nodiscard]] std::string_view to_string(LabTest t);
+
+/// Cheap deterministic stand-in for the DEM with a known monotone law (rho = c / sigma_c, kappa =
+/// bond kn/ks, E_bar = bond effective modulus):
+///   UCS     = reference_peak_pa    * (sigma_c / reference_bond_pa)^exponent * (rho / reference_cohesion_ratio)^cohesion_exponent
+///   sigma_t = reference_tensile_pa * (sigma_c / reference_bond_pa)^exponent * (rho / reference_cohesion_ratio)^tensile_cohesion_exponent
+///   E       = reference_young_pa   * (E_bar / reference_modulus_pa) * (kappa / reference_stiffness_ratio)^young_ratio_exponent
+///   nu      = reference_poisson    * (kappa / reference_stiffness_ratio)^poisson_ratio_exponent
+/// each times (1 + packing_spread * u), where u in [-1, 1] is a fixed function of the (synthetic)
+/// packing, so each seed has its own strength, as random packings do. exponent 1 would be the exact
+/// proportionality of a bonded model; the default 0.92 keeps the ratio update from being exact so
+/// the loop has work to do. The signs and rough sizes of the other exponents are our DEM's at
+/// coarse resolution (docs/validation.md, "Multi-property calibration"); with c / sigma_c at its
+/// reference (the default material) the UCS law is the one-parameter law of the bond calibration.
 /// Its "genesis" makes a small random packing (deterministic in the seed) that goes through the
 /// same cache as a real one, under a key of its own.
 struct StandInLaw {
@@ -45,6 +65,16 @@ struct StandInLaw {
   double reference_peak_pa = 40e6;
   double exponent = 0.92;            ///< d ln(peak) / d ln(sigma_pb), > 0
   double packing_spread = 0.04;      ///< half-width of the per-packing factor, in [0, 0.5]
+  double reference_cohesion_ratio = 0.85;    ///< c / sigma_c of the reference (dem::ParallelBondParams default)
+  double cohesion_exponent = 0.45;           ///< d ln(UCS) / d ln(c / sigma_c) at fixed sigma_c
+  double reference_tensile_pa = 12e6;        ///< tensile strength at the reference bond strength
+  double tensile_cohesion_exponent = 0.05;   ///< d ln(sigma_t) / d ln(c / sigma_c)
+  double reference_modulus_pa = 30e9;        ///< E_bar (= E_c) of the reference
+  double reference_stiffness_ratio = 2.0;    ///< kn/ks of the reference
+  double reference_young_pa = 28e9;          ///< Young's modulus at the reference stiffness
+  double young_ratio_exponent = -0.25;       ///< d ln(E) / d ln(kn/ks)
+  double reference_poisson = 0.16;           ///< Poisson's ratio at the reference kn/ks
+  double poisson_ratio_exponent = 0.6;       ///< d ln(nu) / d ln(kn/ks)
   double fail_below_pa = 0.0;        ///< runs with sigma_pb below this report ok = false (failure tests)
   std::uint64_t fail_genesis_seed = 0;  ///< this packing seed's genesis fails (RunError); 0: none
   double delay_s = 0.0;              ///< sleep per run (interruption tests), >= 0
@@ -63,7 +93,10 @@ struct UcsTask {
   double density_kg_m3 = 0.0;                 ///< measured bulk density
   dem::GenesisOptions genesis;                ///< seed = packing seed; `progress` must be empty
   dem::MaterialParams material;               ///< bond strength of this trial already set
+  LabTest test = LabTest::Uniaxial;           ///< which test runs (and which options below apply)
   dem::lab::UniaxialOptions uniaxial;         ///< `progress` must be empty; `threads` is set by the executor
+  dem::lab::BrazilianOptions brazilian;       ///< LabTest::Brazilian (same rules)
+  dem::lab::DirectTensionOptions tension;     ///< LabTest::DirectTension (same rules)
   std::filesystem::path cache_dir;            ///< packing cache; empty: no cache (genesis every run)
   Backend backend = Backend::Dem;
   StandInLaw standin;                         ///< used when backend == StandIn
@@ -74,11 +107,12 @@ struct UcsTask {
 struct UcsOutcome {
   bool ok = false;
   std::string message;                 ///< why it failed; or a warning (e.g. cache not writable)
-  double peak_stress_pa = 0.0;         ///< simulated compressive strength
+  LabTest test = LabTest::Uniaxial;    ///< the test that ran
+  double peak_stress_pa = 0.0;         ///< the test's strength: compressive (uniaxial) or tensile sigma_t
   bool peak_found = false;             ///< stopped after a clear peak (not at max strain)
-  double strain_at_peak = 0.0;
-  double young_modulus_pa = 0.0;
-  double poisson_ratio = 0.0;          ///< lateral / axial strain slope (dem::lab::UniaxialResult)
+  double strain_at_peak = 0.0;         ///< axial strain; tension: grip opening / gauge; Brazilian: closure / D
+  double young_modulus_pa = 0.0;       ///< uniaxial and direct tension (0 for the Brazilian)
+  double poisson_ratio = 0.0;          ///< lateral / axial strain slope (uniaxial only)
   std::size_t particles = 0, bonds = 0, broken_tension = 0, broken_shear = 0;
   std::uint64_t steps = 0;
   std::string packing_key;

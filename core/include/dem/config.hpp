@@ -19,6 +19,7 @@ struct SimulationConfig {
   std::optional<std::filesystem::path> data;  ///< mix table; relative paths are relative to the config file
   std::optional<double> pb_strength_pa;       ///< mean bond tensile strength (the calibration variable)
   std::optional<double> cohesion_ratio;       ///< c / sigma_c, applied after the strength is set
+  std::optional<double> cohesion_pa;          ///< absolute c ([bond] cohesion_mpa), applied after the strength is set
   std::uint64_t seed = 1;
   GenesisOptions genesis;
   MaterialParams material;

@@ -1,0 +1,601 @@
+// SPDX-License-Identifier: MIT
+#include "calib/properties.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include <Eigen/Dense>
+#include <nlopt.hpp>
+
+#include "dem/error.hpp"
+
+namespace calib {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kFailedT = 50.0;  // minimax value of an evaluation with no usable run
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+double nan() { return std::nan(""); }
+
+double mean_of(const std::vector<double>& v) {
+  if (v.empty()) return nan();
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+// ---- names, parameters, prior ----------------------------------------------------------------
+
+std::string_view to_string(MacroProperty p) {
+  switch (p) {
+    case MacroProperty::YoungModulus: return "young_modulus";
+    case MacroProperty::PoissonRatio: return "poisson_ratio";
+    case MacroProperty::CompressiveStrength: return "ucs";
+    case MacroProperty::TensileStrength: return "tensile_strength";
+  }
+  return "?";
+}
+
+std::string_view to_string(MicroParameter p) {
+  switch (p) {
+    case MicroParameter::Modulus: return "modulus";
+    case MicroParameter::StiffnessRatio: return "stiffness_ratio";
+    case MicroParameter::TensileStrength: return "tensile_strength";
+    case MicroParameter::Cohesion: return "cohesion";
+    case MicroParameter::StrengthScale: return "strength_scale";
+  }
+  return "?";
+}
+
+std::string_view unit_of(MacroProperty p) { return p == MacroProperty::PoissonRatio ? "1" : "Pa"; }
+std::string_view unit_of(MicroParameter p) { return p == MicroParameter::StiffnessRatio ? "1" : "Pa"; }
+
+double get_parameter(const dem::MaterialParams& m, MicroParameter p) {
+  switch (p) {
+    case MicroParameter::Modulus: return m.bond.effective_modulus_pa;
+    case MicroParameter::StiffnessRatio: return m.bond.stiffness_ratio;
+    case MicroParameter::TensileStrength:
+    case MicroParameter::StrengthScale: return m.bond.tensile_strength_pa;
+    case MicroParameter::Cohesion: return m.bond.cohesion_pa;
+  }
+  return nan();
+}
+
+dem::MaterialParams set_parameter(dem::MaterialParams m, MicroParameter p, double v) {
+  switch (p) {
+    // PFC practice (Potyondy & Cundall 2004 §3.2): E_c = E_bar and kn/ks = kn_bar/ks_bar. The platen
+    // contacts keep their ratio to E_c (PFC sets wall stiffness relative to ball stiffness), so the whole
+    // specimen-platen system scales and the measured E (from the platen gap) follows E_bar in proportion.
+    case MicroParameter::Modulus:
+      m.wall.modulus_pa *= v / m.contact.effective_modulus_pa;
+      m.contact.effective_modulus_pa = m.bond.effective_modulus_pa = v;
+      break;
+    case MicroParameter::StiffnessRatio: m.contact.stiffness_ratio = m.bond.stiffness_ratio = v; break;
+    case MicroParameter::TensileStrength: m.bond.tensile_strength_pa = v; break;
+    case MicroParameter::Cohesion: m.bond.cohesion_pa = v; break;
+    case MicroParameter::StrengthScale: m = dem::with_bond_strength(m, v); break;
+  }
+  return m;
+}
+
+double prior_elasticity(MacroProperty q, MicroParameter p) {
+  // Scaling: every stiffness x a -> E x a, nu unchanged; every strength x a -> every strength x a
+  // (quasi-static response; our DEM: d ln(UCS) / d ln(sigma_pb) = 1.0-1.03, README "Calibration").
+  // Cross terms measured on our DEM (Gravel A, coarse, seed 1; docs/validation.md): kn/ks 2 -> 3 gave
+  // E -12 % (-0.31), nu +28 % (+0.60); c x 1.5 gave UCS +29 % (0.63), sigma_t (direct tension) 0 %;
+  // sigma_c x 1.5 (c kept) gave UCS +49 % (0.99) and sigma_t +50 % (1.00).
+  switch (q) {
+    case MacroProperty::YoungModulus:
+      return p == MicroParameter::Modulus ? 1.0 : p == MicroParameter::StiffnessRatio ? -0.3 : 0.0;
+    case MacroProperty::PoissonRatio: return p == MicroParameter::StiffnessRatio ? 0.6 : 0.0;
+    case MacroProperty::CompressiveStrength:
+      return p == MicroParameter::StrengthScale ? 1.0 : p == MicroParameter::Cohesion ? 0.6
+             : p == MicroParameter::TensileStrength ? 1.0 : 0.0;
+    case MacroProperty::TensileStrength:
+      return p == MicroParameter::StrengthScale || p == MicroParameter::TensileStrength ? 1.0 : 0.0;
+  }
+  return 0.0;
+}
+
+// ---- targets and stages ----------------------------------------------------------------------
+
+std::optional<double> PropertyTargets::value(MacroProperty p) const {
+  switch (p) {
+    case MacroProperty::YoungModulus: return young_modulus_pa;
+    case MacroProperty::PoissonRatio: return poisson_ratio;
+    case MacroProperty::CompressiveStrength: return ucs_pa;
+    case MacroProperty::TensileStrength: return tensile_pa;
+  }
+  return std::nullopt;
+}
+
+double PropertyTargets::tolerance(MacroProperty p) const {
+  switch (p) {
+    case MacroProperty::YoungModulus: return young_tolerance;
+    case MacroProperty::PoissonRatio: return poisson_tolerance;
+    default: return strength_tolerance;
+  }
+}
+
+std::vector<StageSpec> plan_stages(const PropertyTargets& t) {
+  std::vector<StageSpec> out;
+  StageSpec stiff{"stiffness", {}, {}};
+  if (t.young_modulus_pa) {
+    stiff.parameters.push_back(MicroParameter::Modulus);
+    stiff.properties.push_back(MacroProperty::YoungModulus);
+  }
+  if (t.poisson_ratio) {
+    stiff.parameters.push_back(MicroParameter::StiffnessRatio);
+    stiff.properties.push_back(MacroProperty::PoissonRatio);
+  }
+  if (!stiff.parameters.empty()) out.push_back(stiff);
+  StageSpec strength{"strength", {}, {}};
+  if (t.ucs_pa && t.tensile_pa) {
+    strength.parameters = {MicroParameter::TensileStrength, MicroParameter::Cohesion};
+    strength.properties = {MacroProperty::CompressiveStrength, MacroProperty::TensileStrength};
+  } else if (t.ucs_pa || t.tensile_pa) {
+    strength.parameters = {MicroParameter::StrengthScale};
+    strength.properties = {t.ucs_pa ? MacroProperty::CompressiveStrength : MacroProperty::TensileStrength};
+  }
+  if (!strength.parameters.empty()) out.push_back(strength);
+  return out;
+}
+
+// ---- one evaluation's tasks ------------------------------------------------------------------
+
+dem::GenesisOptions PropertySpec::disc_genesis() const {
+  dem::GenesisOptions g = genesis;
+  const double v0 = genesis.geometry.volume_m3();
+  g.geometry.shape = dem::Shape::Cylinder;
+  g.geometry.height_m = 0.5 * g.geometry.width_m;
+  if (g.target_particles) *g.target_particles = std::max(2.0, *g.target_particles * g.geometry.volume_m3() / v0);
+  return g;
+}
+
+std::vector<UcsTask> PropertySpec::tasks(const dem::MaterialParams& trial, bool with_tensile) const {
+  std::vector<UcsTask> out;
+  const dem::GenesisOptions disc = disc_genesis();
+  for (int pass = 0; pass < (with_tensile ? 2 : 1); ++pass) {
+    for (std::size_t k = 0; k < seeds; ++k) {
+      UcsTask t;
+      t.mix = mix.name;
+      t.fractions = mix.fractions;
+      t.density_kg_m3 = mix.density_kg_m3;
+      t.test = pass == 0 ? LabTest::Uniaxial : tensile_test;
+      t.genesis = t.test == LabTest::Brazilian ? disc : genesis;
+      t.genesis.seed = first_seed + k;
+      t.genesis.threads = 1;
+      t.genesis.progress = nullptr;
+      t.genesis.contact = material.contact;  // the packing does not follow the calibrated stiffness
+      t.material = trial;
+      t.uniaxial = uniaxial;
+      t.brazilian = brazilian;
+      t.tension = tension;
+      t.uniaxial.bond_seed = t.brazilian.bond_seed = t.tension.bond_seed = first_seed + k;
+      t.uniaxial.threads = t.brazilian.threads = t.tension.threads = 1;
+      t.uniaxial.progress = nullptr;
+      t.brazilian.progress = nullptr;
+      t.tension.progress = nullptr;
+      t.cache_dir = cache_dir;
+      t.backend = backend;
+      t.standin = standin;
+      out.push_back(std::move(t));
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> PropertySpec::validate() const {
+  std::vector<std::string> e;
+  if (mix.fractions.empty()) e.push_back("mix '" + mix.name + "' has no grading");
+  if (!(std::isfinite(mix.density_kg_m3) && mix.density_kg_m3 > 0.0))
+    e.push_back("mix density = " + num(mix.density_kg_m3) + " kg/m^3 must be > 0");
+  if (seeds < 1 || seeds > 1000) e.push_back("seeds = " + std::to_string(seeds) + " outside [1, 1000]");
+  for (auto& m : material.validate()) e.push_back("material: " + m);
+  for (auto& m : genesis.geometry.validate()) e.push_back("specimen: " + m);
+  if (genesis.target_particles && !(*genesis.target_particles >= 2.0)) e.push_back("target particles must be >= 2");
+  if (tensile_test == LabTest::Uniaxial) e.push_back("tensile test must be brazilian or tension");
+  if (tensile_test == LabTest::DirectTension && genesis.geometry.shape == dem::Shape::HollowBlock)
+    e.push_back("the direct-tension test needs a cube, prism or cylinder specimen, not a hollow block");
+  for (auto& m : brazilian.validate()) e.push_back("brazilian: " + m);
+  for (auto& m : tension.validate()) e.push_back("tension: " + m);
+  if (backend == Backend::StandIn)
+    for (auto& m : standin.validate()) e.push_back(m);
+  return e;
+}
+
+std::vector<std::string> PropertyCalibrationOptions::validate() const {
+  std::vector<std::string> e = spec.validate();
+  const auto stages = plan_stages(targets);
+  if (stages.empty()) e.push_back("no target: give at least one of E, nu, UCS, tensile strength");
+  for (MacroProperty p : {MacroProperty::YoungModulus, MacroProperty::PoissonRatio, MacroProperty::CompressiveStrength,
+                          MacroProperty::TensileStrength}) {
+    const auto v = targets.value(p);
+    if (v && !(std::isfinite(*v) && *v > 0.0))
+      e.push_back("target " + std::string(to_string(p)) + " = " + num(*v) + " must be > 0");
+    if (p == MacroProperty::PoissonRatio && v && !(*v < 0.5))
+      e.push_back("target poisson_ratio = " + num(*v) + " must be < 0.5");
+    const double tol = targets.tolerance(p);
+    if (!(std::isfinite(tol) && tol > 0.0 && tol < 0.5))
+      e.push_back("tolerance of " + std::string(to_string(p)) + " = " + num(tol) + " must be in (0, 0.5)");
+  }
+  if (max_evaluations < 1 || max_evaluations > 1000) e.push_back("max evaluations = " + std::to_string(max_evaluations) + " outside [1, 1000]");
+  if (!(std::isfinite(bounds_factor) && bounds_factor > 1.0)) e.push_back("bounds factor = " + num(bounds_factor) + " must be > 1");
+  return e;
+}
+
+double PropertyEvaluation::value(MacroProperty p) const {
+  switch (p) {
+    case MacroProperty::YoungModulus: return young_modulus_pa;
+    case MacroProperty::PoissonRatio: return poisson_ratio;
+    case MacroProperty::CompressiveStrength: return ucs_pa;
+    case MacroProperty::TensileStrength: return tensile_pa;
+  }
+  return nan();
+}
+
+double PropertyCalibrationResult::value(MacroProperty p) const {
+  switch (p) {
+    case MacroProperty::YoungModulus: return young_modulus_pa;
+    case MacroProperty::PoissonRatio: return poisson_ratio;
+    case MacroProperty::CompressiveStrength: return ucs_pa;
+    case MacroProperty::TensileStrength: return tensile_pa;
+  }
+  return nan();
+}
+
+double PropertyCalibrationResult::rel_error(MacroProperty p) const {
+  const auto t = targets.value(p);
+  const double v = value(p);
+  return t && std::isfinite(v) ? v / *t - 1.0 : nan();
+}
+
+// ---- the stage solver ------------------------------------------------------------------------
+
+namespace {
+
+struct StageRun {
+  const PropertyCalibrationOptions& o;
+  Executor& executor;
+  const StageSpec& stage;
+  std::size_t stage_index;
+  dem::MaterialParams base;              // the material the stage starts from
+  std::vector<PropertyEvaluation>& all;  // every evaluation of the calibration
+  std::vector<std::size_t> mine;         // indices into `all` of this stage's evaluations
+  std::map<std::vector<double>, std::size_t> memo;  // y -> index into all
+  std::vector<double> lower, upper;      // bounds on y
+  bool needs_tensile = false;
+
+  std::size_t n() const { return stage.parameters.size(); }
+
+  dem::MaterialParams material_at(const std::vector<double>& y) const {
+    dem::MaterialParams m = base;
+    for (std::size_t j = 0; j < n(); ++j) m = set_parameter(m, stage.parameters[j], std::exp(y[j]));
+    return m;
+  }
+
+  // r_i / tau_i for evaluation e (kFailedT for unusable ones).
+  std::vector<double> scaled_residuals(const PropertyEvaluation& e) const {
+    std::vector<double> r(stage.properties.size());
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double tau = std::log1p(o.targets.tolerance(stage.properties[i]));
+      r[i] = std::isfinite(e.rel_errors[i]) ? std::log1p(e.rel_errors[i]) / tau : kFailedT;
+    }
+    return r;
+  }
+
+  double minimax(const PropertyEvaluation& e) const {
+    double t = 0.0;
+    for (double r : scaled_residuals(e)) t = std::max(t, std::fabs(r));
+    return t;
+  }
+
+  bool done() const {
+    if (mine.size() >= o.max_evaluations) return true;
+    return std::any_of(mine.begin(), mine.end(), [&](std::size_t i) { return all[i].within_tolerance; });
+  }
+
+  std::size_t best() const {
+    std::size_t b = mine.front();
+    for (std::size_t i : mine)
+      if (minimax(all[i]) < minimax(all[b])) b = i;
+    return b;
+  }
+
+  const PropertyEvaluation& evaluate(std::vector<double> y, const char* step) {
+    for (std::size_t j = 0; j < n(); ++j) y[j] = std::clamp(y[j], lower[j], upper[j]);
+    if (auto it = memo.find(y); it != memo.end()) return all[it->second];
+    const auto t0 = Clock::now();
+    PropertyEvaluation e;
+    e.stage = stage_index;
+    e.index = mine.size() + 1;
+    e.step = step;
+    e.material = material_at(y);
+    for (double v : y) e.parameters.push_back(std::exp(v));
+    const std::vector<UcsTask> batch = o.spec.tasks(e.material, needs_tensile);
+    const std::size_t k = o.spec.seeds;
+    const auto outcomes = executor.run(batch, [&](std::size_t i, const UcsOutcome& out) {
+      if (o.on_run) o.on_run(stage, i % k, out);
+    });
+    std::vector<double> young, poisson, ucs, tensile;
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      const UcsOutcome& out = outcomes[i];
+      ++e.runs;
+      if (!out.ok) {
+        e.messages += (e.messages.empty() ? "" : "; ") + std::string(to_string(batch[i].test)) + " seed " +
+                      std::to_string(batch[i].genesis.seed) + ": " + out.message;
+        continue;
+      }
+      ++e.ok_runs;
+      if (batch[i].test == LabTest::Uniaxial) {
+        ucs.push_back(out.peak_stress_pa);
+        young.push_back(out.young_modulus_pa);
+        poisson.push_back(out.poisson_ratio);
+      } else {
+        tensile.push_back(out.peak_stress_pa);
+      }
+    }
+    e.young_modulus_pa = mean_of(young);
+    e.poisson_ratio = mean_of(poisson);
+    e.ucs_pa = mean_of(ucs);
+    e.tensile_pa = mean_of(tensile);
+    e.within_tolerance = true;
+    for (MacroProperty p : stage.properties) {
+      const double v = e.value(p);
+      const double err = std::isfinite(v) && v > 0.0 ? v / *o.targets.value(p) - 1.0 : nan();
+      e.rel_errors.push_back(err);
+      e.within_tolerance = e.within_tolerance && std::isfinite(err) && std::fabs(err) <= o.targets.tolerance(p);
+    }
+    e.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    all.push_back(std::move(e));
+    mine.push_back(all.size() - 1);
+    memo.emplace(y, all.size() - 1);
+    if (o.on_evaluation) o.on_evaluation(all.back(), stage);
+    return all.back();
+  }
+
+  std::vector<double> y_of(const PropertyEvaluation& e) const {
+    std::vector<double> y;
+    for (double v : e.parameters) y.push_back(std::log(v));
+    return y;
+  }
+
+  // ln(simulated / target) of a usable evaluation.
+  Eigen::VectorXd log_residuals(const PropertyEvaluation& e) const {
+    Eigen::VectorXd r(static_cast<Eigen::Index>(n()));
+    for (std::size_t i = 0; i < n(); ++i) r(static_cast<Eigen::Index>(i)) = std::log1p(e.rel_errors[i]);
+    return r;
+  }
+
+  static bool usable(const PropertyEvaluation& e) {
+    return e.ok_runs > 0 && std::all_of(e.rel_errors.begin(), e.rel_errors.end(), [](double v) { return std::isfinite(v); });
+  }
+
+  Eigen::MatrixXd prior_jacobian() const {
+    const auto m = static_cast<Eigen::Index>(n());
+    Eigen::MatrixXd J(m, m);
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = 0; j < m; ++j)
+        J(i, j) = prior_elasticity(stage.properties[static_cast<std::size_t>(i)], stage.parameters[static_cast<std::size_t>(j)]);
+    return J;
+  }
+
+  // Newton step J dy = -r from evaluation e, each |dy_j| <= ln 4.
+  std::vector<double> newton_step(const Eigen::MatrixXd& J, const PropertyEvaluation& e) const {
+    const Eigen::VectorXd dy = J.colPivHouseholderQr().solve(-log_residuals(e));
+    std::vector<double> y = y_of(e);
+    for (std::size_t j = 0; j < n(); ++j) y[j] += std::clamp(dy(static_cast<Eigen::Index>(j)), -std::log(4.0), std::log(4.0));
+    return y;
+  }
+
+  // Steps 2 (prior Newton) and the Broyden steps after it: J += (dr - J dy) dy^T / (dy^T dy)
+  // (Broyden 1965, "good" update) from each new evaluation, the next Newton step from the best
+  // point. Stops (for COBYLA to take over) when a step fails to halve the minimax error.
+  void newton_broyden() {
+    Eigen::MatrixXd J = prior_jacobian();
+    std::size_t from = mine.back();
+    const char* label = "prior Newton";
+    for (int k = 0; k < 4 && !done() && usable(all[from]); ++k) {
+      const double before = minimax(all[best()]);
+      const std::size_t count = mine.size();
+      evaluate(newton_step(J, all[from]), label);
+      if (mine.size() == count) break;  // the step landed on a point already evaluated (a bound)
+      const PropertyEvaluation& e = all[mine.back()];
+      if (!usable(e)) break;
+      const Eigen::VectorXd y_new = Eigen::Map<const Eigen::VectorXd>(y_of(e).data(), static_cast<Eigen::Index>(n()));
+      const std::vector<double> yf = y_of(all[from]);
+      const Eigen::VectorXd dy = y_new - Eigen::Map<const Eigen::VectorXd>(yf.data(), static_cast<Eigen::Index>(n()));
+      const Eigen::VectorXd dr = log_residuals(e) - log_residuals(all[from]);
+      if (dy.squaredNorm() > 0.0) J += (dr - J * dy) * dy.transpose() / dy.squaredNorm();
+      if (minimax(e) > 0.5 * before) break;
+      from = best();
+      label = "Broyden";
+    }
+  }
+
+  // NLopt COBYLA, minimax form, from y_best with scale S (see properties.hpp). Returns how it ended.
+  std::string cobyla(const std::vector<double>& yb, const std::vector<double>& scale) {
+    const std::size_t m = n();
+    struct Data {
+      StageRun* run;
+      const std::vector<double>* yb;
+      const std::vector<double>* scale;
+      nlopt::opt* opt;
+      std::exception_ptr error;
+    };
+    nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(m + 1));
+    std::vector<double> lo(m + 1), hi(m + 1), x(m + 1, 0.0), step(m + 1, 1.0);
+    for (std::size_t j = 0; j < m; ++j) {
+      lo[j] = (lower[j] - yb[j]) / scale[j];
+      hi[j] = (upper[j] - yb[j]) / scale[j];
+    }
+    lo[m] = 0.0;
+    hi[m] = 1e3;
+    const double t0 = minimax(all[memo.at(yb)]);
+    x[m] = std::min(t0, hi[m]);
+    step[m] = std::max(1.0, 0.5 * t0);
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_initial_step(step);
+    opt.set_xtol_abs(1e-4);
+    opt.set_maxeval(static_cast<int>(20 * o.max_evaluations + 20));  // calls, memoised ones included
+    Data d{this, &yb, &scale, &opt, nullptr};
+    opt.set_min_objective([](unsigned nn, const double* v, double*, void*) { return v[nn - 1]; }, nullptr);
+    const std::vector<double> ctol(2 * m, 1e-6);
+    opt.add_inequality_mconstraint(
+        [](unsigned nc, double* result, unsigned nn, const double* v, double*, void* data) {
+          auto& dd = *static_cast<Data*>(data);
+          const std::size_t mm = nn - 1;
+          std::vector<double> y(mm);
+          for (std::size_t j = 0; j < mm; ++j) y[j] = (*dd.yb)[j] + (*dd.scale)[j] * v[j];
+          std::vector<double> r(mm, kFailedT);
+          try {
+            if (!dd.run->done()) r = dd.run->scaled_residuals(dd.run->evaluate(y, "cobyla"));
+            if (dd.run->done()) dd.opt->force_stop();
+          } catch (...) {
+            dd.error = std::current_exception();
+            dd.opt->force_stop();
+          }
+          for (std::size_t i = 0; i < mm && 2 * i + 1 < nc; ++i) {
+            result[2 * i] = r[i] - v[nn - 1];       // r_i <= t
+            result[2 * i + 1] = -r[i] - v[nn - 1];  // -r_i <= t
+          }
+        },
+        &d, ctol);
+    std::string note;
+    double f = 0.0;
+    try {
+      const nlopt::result res = opt.optimize(x, f);
+      note = std::string("NLopt ") + nlopt_result_to_string(static_cast<nlopt_result>(res));
+    } catch (const nlopt::forced_stop&) {
+    } catch (const std::exception& e) {
+      note = std::string("NLopt stopped: ") + e.what();
+    }
+    if (d.error) std::rethrow_exception(d.error);
+    return note;
+  }
+
+  // d ln(property) / d ln(parameter) by least squares over the usable evaluations.
+  void fit_jacobian(StageResult& out) const {
+    const std::size_t m = n();
+    std::vector<std::size_t> ok;
+    for (std::size_t i : mine)
+      if (std::all_of(all[i].rel_errors.begin(), all[i].rel_errors.end(), [](double v) { return std::isfinite(v); }))
+        ok.push_back(i);
+    out.jacobian_condition = nan();
+    if (ok.size() < m + 1) return;
+    Eigen::MatrixXd A(ok.size(), m + 1);
+    Eigen::MatrixXd B(ok.size(), m);
+    for (std::size_t row = 0; row < ok.size(); ++row) {
+      const auto y = y_of(all[ok[row]]);
+      A(row, 0) = 1.0;
+      for (std::size_t j = 0; j < m; ++j) A(row, j + 1) = y[j];
+      for (std::size_t i = 0; i < m; ++i) B(row, i) = std::log(all[ok[row]].value(stage.properties[i]));
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd_a(A);
+    if (svd_a.singularValues()(m) < 1e-9 * svd_a.singularValues()(0)) return;  // points on a line
+    const Eigen::MatrixXd X = A.colPivHouseholderQr().solve(B);  // (m + 1) x m
+    const Eigen::MatrixXd J = X.bottomRows(m).transpose();       // properties x parameters
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t j = 0; j < m; ++j) out.jacobian.push_back(J(i, j));
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+    const auto& s = svd.singularValues();
+    out.jacobian_condition = s(m - 1) > 0.0 ? s(0) / s(m - 1) : std::numeric_limits<double>::infinity();
+  }
+
+  StageResult solve() {
+    const auto t0 = Clock::now();
+    StageResult out;
+    out.spec = stage;
+    std::vector<double> y0;
+    for (MicroParameter p : stage.parameters) {
+      const double v = get_parameter(base, p);
+      out.start.push_back(v);
+      y0.push_back(std::log(v));
+      lower.push_back(std::log(v / o.bounds_factor));
+      upper.push_back(std::log(v * o.bounds_factor));
+    }
+    needs_tensile = std::find(stage.properties.begin(), stage.properties.end(), MacroProperty::TensileStrength) !=
+                    stage.properties.end();
+    evaluate(y0, "start");
+    std::string note;
+    newton_broyden();
+    if (!done()) {
+      // COBYLA from the best point, on the scale of the last step taken (at least 0.02 in ln).
+      const std::vector<double> yb = y_of(all[best()]);
+      std::vector<double> scale(n(), 0.1);
+      if (mine.size() >= 2) {
+        const auto ya = y_of(all[mine[mine.size() - 2]]), yc = y_of(all[mine.back()]);
+        for (std::size_t j = 0; j < n(); ++j) scale[j] = std::max(0.02, std::fabs(yc[j] - ya[j]));
+      }
+      note = cobyla(yb, scale);
+    }
+    const std::size_t b = best();
+    out.best_evaluation = b;
+    out.best = all[b].parameters;
+    out.converged = all[b].within_tolerance;
+    out.evaluations = mine.size();
+    for (std::size_t i : mine) out.runs += all[i].runs;
+    out.status = out.converged                          ? "converged"
+                 : mine.size() >= o.max_evaluations     ? "evaluation budget spent"
+                 : !note.empty()                        ? note + " (target not reached)"
+                                                        : "stopped";
+    fit_jacobian(out);
+    out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return out;
+  }
+};
+
+}  // namespace
+
+PropertyCalibrationResult calibrate_properties(const PropertyCalibrationOptions& o, Executor& executor) {
+  if (auto e = o.validate(); !e.empty()) {
+    std::string msg = "multi-property calibration:";
+    for (const auto& m : e) msg += " " + m + ";";
+    throw dem::InputError(msg);
+  }
+  const auto t0 = Clock::now();
+  PropertyCalibrationResult res;
+  res.mix = o.spec.mix.name;
+  res.targets = o.targets;
+  res.start_material = res.material = o.spec.material;
+  const auto stages = plan_stages(o.targets);
+  for (std::size_t s = 0; s < stages.size(); ++s) {
+    StageRun run{o, executor, stages[s], s, res.material, res.evaluations, {}, {}, {}, {}, false};
+    res.stages.push_back(run.solve());
+    res.material = res.evaluations[res.stages.back().best_evaluation].material;
+  }
+  const PropertyEvaluation& last = res.evaluations[res.stages.back().best_evaluation];
+  res.young_modulus_pa = last.young_modulus_pa;
+  res.poisson_ratio = last.poisson_ratio;
+  res.ucs_pa = last.ucs_pa;
+  res.tensile_pa = last.tensile_pa;
+  res.converged = std::all_of(res.stages.begin(), res.stages.end(), [](const StageResult& r) { return r.converged; });
+  for (MacroProperty p : {MacroProperty::YoungModulus, MacroProperty::PoissonRatio, MacroProperty::CompressiveStrength,
+                          MacroProperty::TensileStrength}) {
+    const double err = res.rel_error(p);
+    if (o.targets.value(p) && std::isfinite(err) && std::fabs(err) > o.targets.tolerance(p)) res.converged = false;
+  }
+  res.total_evaluations = res.evaluations.size();
+  for (const auto& e : res.evaluations) {
+    res.total_runs += e.runs;
+    res.failed_runs += e.runs - e.ok_runs;
+  }
+  res.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace calib

@@ -1,0 +1,273 @@
+// SPDX-License-Identifier: MIT
+/// `demcal calibrate-properties`: several micro-parameters to several macro-properties (stiffness
+/// first, strength second; calib/properties.hpp). Progress per evaluation on stderr; a table, or one
+/// JSON object with --json, on stdout; an HDF5 record with --h5.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "../commands.hpp"
+#include "../output.hpp"
+#include "calib/executor.hpp"
+#include "calib/properties.hpp"
+#include "dem/error.hpp"
+#include "dem/io/h5.hpp"
+#include "dem/mix.hpp"
+#include "dem/units.hpp"
+#include "estimator/model.hpp"
+
+namespace demcal::cli {
+namespace {
+
+using dem::units::kGPa;
+using dem::units::kMPa;
+using nlohmann::json;
+
+struct PropertyArgs {
+  std::string mix, csv, h5, backend = "dem", resolution = "coarse", tensile_test = "tension", start_strength = "estimator";
+  double target_e_gpa = -1, target_poisson = -1, target_ucs_mpa = -1, target_tensile_mpa = -1;
+  double e_tol = 0.02, poisson_tol = 0.05, strength_tol = 0.02;
+  double start_modulus_gpa = -1, start_stiffness_ratio = -1, start_cohesion_ratio = -1;
+  double particles = 0, size_mm = 150;
+  std::size_t seeds = 3, max_evals = 12;
+  std::uint64_t first_seed = 1;
+  int threads = 0;
+  std::string cache_dir;
+  bool json = false;
+  std::string command_line;
+};
+
+json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string pct(double f) { return std::isfinite(f) ? (f >= 0 ? "+" : "") + fixed(100.0 * f, 2) + " %" : "n/a"; }
+
+// Display value of a property / parameter: GPa for moduli, MPa for strengths, plain for ratios.
+std::string show(calib::MacroProperty p, double v) {
+  if (!std::isfinite(v)) return "n/a";
+  switch (p) {
+    case calib::MacroProperty::YoungModulus: return fixed(v / kGPa, 2) + " GPa";
+    case calib::MacroProperty::PoissonRatio: return fixed(v, 3);
+    default: return fixed(v / kMPa, 3) + " MPa";
+  }
+}
+std::string show(calib::MicroParameter p, double v) {
+  switch (p) {
+    case calib::MicroParameter::Modulus: return fixed(v / kGPa, 2) + " GPa";
+    case calib::MicroParameter::StiffnessRatio: return fixed(v, 3);
+    default: return fixed(v / kMPa, 3) + " MPa";
+  }
+}
+
+double positive(double v, const char* flag) {
+  if (!(std::isfinite(v) && v > 0.0)) throw dem::InputError(std::string(flag) + " " + std::to_string(v) + ": must be > 0");
+  return v;
+}
+
+constexpr calib::MacroProperty kAll[] = {calib::MacroProperty::YoungModulus, calib::MacroProperty::PoissonRatio,
+                                         calib::MacroProperty::CompressiveStrength, calib::MacroProperty::TensileStrength};
+
+int run(const PropertyArgs& a, CLI::App* cmd) {
+  const dem::MixTable table = dem::load_mix_table(a.csv.empty() ? dem::bundled_mix_table() : std::filesystem::path(a.csv));
+  const dem::Mix& mix = table.find(a.mix);
+  auto given = [&](const char* flag) { return cmd->get_option(flag)->count() > 0; };
+  calib::PropertyCalibrationOptions o;
+  calib::PropertySpec& s = o.spec;
+  s.mix = mix;
+  s.seeds = a.seeds;
+  s.first_seed = a.first_seed;
+  if (a.first_seed < 1) throw dem::InputError("--first-seed must be >= 1");
+  s.genesis.resolution = *dem::parse_resolution(a.resolution);
+  s.genesis.geometry.width_m = s.genesis.geometry.height_m = positive(a.size_mm, "--size-mm") * dem::units::kMillimetre;
+  if (given("--particles")) s.genesis.target_particles = positive(a.particles, "--particles");
+  s.tensile_test = *calib::parse_lab_test(a.tensile_test);
+  s.backend = *calib::parse_backend(a.backend);
+  calib::PropertyTargets& t = o.targets;
+  if (given("--target-e-gpa")) t.young_modulus_pa = positive(a.target_e_gpa, "--target-e-gpa") * kGPa;
+  if (given("--target-poisson")) t.poisson_ratio = positive(a.target_poisson, "--target-poisson");
+  if (given("--target-ucs-mpa")) t.ucs_pa = positive(a.target_ucs_mpa, "--target-ucs-mpa") * kMPa;
+  if (given("--target-tensile-mpa")) t.tensile_pa = positive(a.target_tensile_mpa, "--target-tensile-mpa") * kMPa;
+  if (!t.young_modulus_pa && !t.poisson_ratio && !t.ucs_pa && !t.tensile_pa)
+    throw dem::InputError("give at least one target: --target-e-gpa, --target-poisson, --target-ucs-mpa, --target-tensile-mpa");
+  t.young_tolerance = a.e_tol;
+  t.poisson_tolerance = a.poisson_tol;
+  t.strength_tolerance = a.strength_tol;
+  o.max_evaluations = a.max_evals;
+  // Start micro-parameters: the defaults (README "Default micro-parameters"), the flags, and the
+  // bond strength from the estimator (seed 000 Table 3) at the target UCS (or the mix's fc).
+  dem::MaterialParams& m = s.material;
+  if (given("--start-modulus-gpa")) m = calib::set_parameter(m, calib::MicroParameter::Modulus, positive(a.start_modulus_gpa, "--start-modulus-gpa") * kGPa);
+  if (given("--start-stiffness-ratio"))
+    m = calib::set_parameter(m, calib::MicroParameter::StiffnessRatio, positive(a.start_stiffness_ratio, "--start-stiffness-ratio"));
+  const double ratio = given("--start-cohesion-ratio") ? positive(a.start_cohesion_ratio, "--start-cohesion-ratio")
+                                                       : m.bond.cohesion_pa / m.bond.tensile_strength_pa;
+  double sigma = 0.0;
+  if (a.start_strength == "estimator") {
+    sigma = estimator::predict_pb_pa(estimator::kPaperTable3, {mix.aggregate, mix.grading, mix.density_kg_m3, t.ucs_pa.value_or(mix.fc_pa)});
+  } else {
+    try {
+      sigma = positive(std::stod(a.start_strength), "--start-pb-strength-mpa") * kMPa;
+    } catch (const std::logic_error&) {
+      throw dem::InputError("--start-pb-strength-mpa: '" + a.start_strength + "' is not 'estimator' or a number in MPa");
+    }
+  }
+  m.bond.tensile_strength_pa = sigma;
+  m.bond.cohesion_pa = ratio * sigma;
+  if (s.backend == calib::Backend::StandIn) s.standin = calib::standin_for_mix(mix, sigma);
+  if (const auto problems = o.validate(); !problems.empty()) {
+    std::string msg;
+    for (const auto& p : problems) msg += (msg.empty() ? "" : "; ") + p;
+    throw dem::InputError(msg);
+  }
+  if (!a.h5.empty()) dem::h5::AtomicPath probe(a.h5);  // fail early on an unwritable output
+  const auto out_dir = a.h5.empty() ? std::filesystem::path(".") : std::filesystem::path(a.h5).parent_path();
+  s.cache_dir = a.cache_dir.empty() ? (out_dir.empty() ? std::filesystem::path(".") : out_dir) / ".demcal_cache"
+                                    : std::filesystem::path(a.cache_dir);
+
+  std::mutex err;
+  o.on_run = [&](const calib::StageSpec& st, std::size_t k, const calib::UcsOutcome& r) {
+    std::lock_guard lock(err);
+    std::cerr << "  [" << st.name << "] " << calib::to_string(r.test) << " run " << k + 1 << "/" << s.seeds << ": "
+              << (r.ok ? "strength " + fixed(r.peak_stress_pa / kMPa, 3) + " MPa" : "failed: " + r.message) << " ("
+              << fixed(r.wall_seconds, 1) << " s)" << std::endl;
+  };
+  o.on_evaluation = [&](const calib::PropertyEvaluation& e, const calib::StageSpec& st) {
+    std::lock_guard lock(err);
+    std::cerr << "[" << mix.name << "] " << st.name << " evaluation " << e.index << " (" << e.step << "):";
+    for (std::size_t j = 0; j < st.parameters.size(); ++j)
+      std::cerr << " " << calib::to_string(st.parameters[j]) << " " << show(st.parameters[j], e.parameters[j]);
+    std::cerr << " ->";
+    for (std::size_t i = 0; i < st.properties.size(); ++i)
+      std::cerr << " " << calib::to_string(st.properties[i]) << " " << show(st.properties[i], e.value(st.properties[i])) << " ("
+                << pct(e.rel_errors[i]) << ")";
+    std::cerr << ", " << e.ok_runs << "/" << e.runs << " runs ok, " << fixed(e.wall_seconds, 1) << " s"
+              << (e.within_tolerance ? "  within tolerance" : "") << std::endl;
+  };
+  calib::LocalExecutor executor(a.threads > 0 ? a.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  const calib::PropertyCalibrationResult r = calib::calibrate_properties(o, executor);
+  if (!a.h5.empty()) calib::write_properties_h5(a.h5, r, a.command_line);
+
+  if (a.json) {
+    json stages = json::array();
+    for (const auto& st : r.stages) {
+      json params = json::array(), props = json::array();
+      for (auto p : st.spec.parameters) params.push_back(std::string(calib::to_string(p)));
+      for (auto p : st.spec.properties) props.push_back(std::string(calib::to_string(p)));
+      json jac = json::array();
+      for (double v : st.jacobian) jac.push_back(v);
+      stages.push_back({{"name", st.spec.name}, {"parameters", params}, {"properties", props}, {"converged", st.converged},
+                        {"status", st.status}, {"evaluations", st.evaluations}, {"runs", st.runs},
+                        {"wall_seconds", st.wall_seconds}, {"start_si", st.start}, {"best_si", st.best},
+                        {"jacobian", jac}, {"jacobian_condition", jnum(st.jacobian_condition)}});
+    }
+    json evals = json::array();
+    for (const auto& e : r.evaluations)
+      evals.push_back({{"stage", r.stages[e.stage].spec.name}, {"index", e.index}, {"step", e.step},
+                       {"modulus_gpa", e.material.bond.effective_modulus_pa / kGPa},
+                       {"stiffness_ratio", e.material.bond.stiffness_ratio},
+                       {"tensile_strength_mpa", e.material.bond.tensile_strength_pa / kMPa},
+                       {"cohesion_mpa", e.material.bond.cohesion_pa / kMPa},
+                       {"young_modulus_gpa", jnum(e.young_modulus_pa / kGPa)}, {"poisson_ratio", jnum(e.poisson_ratio)},
+                       {"ucs_mpa", jnum(e.ucs_pa / kMPa)}, {"tensile_mpa", jnum(e.tensile_pa / kMPa)},
+                       {"runs", e.runs}, {"ok_runs", e.ok_runs}, {"within_tolerance", e.within_tolerance},
+                       {"wall_seconds", e.wall_seconds}, {"messages", e.messages}});
+    json targets = json::object();
+    for (auto p : kAll)
+      if (auto v = r.targets.value(p))
+        targets[std::string(calib::to_string(p))] = {{"target_si", *v}, {"simulated_si", jnum(r.value(p))},
+                                                     {"rel_error", jnum(r.rel_error(p))}, {"tolerance", r.targets.tolerance(p)}};
+    const auto& mat = r.material.bond;
+    print_json({{"mix", r.mix},
+                {"converged", r.converged},
+                {"tensile_test", a.tensile_test},
+                {"seeds", s.seeds},
+                {"resolution", given("--particles") ? std::to_string(static_cast<long long>(a.particles)) + " particles" : a.resolution},
+                {"backend", a.backend},
+                {"targets", targets},
+                {"modulus_gpa", mat.effective_modulus_pa / kGPa},
+                {"stiffness_ratio", mat.stiffness_ratio},
+                {"tensile_strength_mpa", mat.tensile_strength_pa / kMPa},
+                {"cohesion_mpa", mat.cohesion_pa / kMPa},
+                {"young_modulus_gpa", jnum(r.young_modulus_pa / kGPa)},
+                {"poisson_ratio", jnum(r.poisson_ratio)},
+                {"ucs_mpa", jnum(r.ucs_pa / kMPa)},
+                {"tensile_mpa", jnum(r.tensile_pa / kMPa)},
+                {"total_evaluations", r.total_evaluations},
+                {"total_runs", r.total_runs},
+                {"failed_runs", r.failed_runs},
+                {"wall_seconds", r.wall_seconds},
+                {"h5", a.h5},
+                {"stages", stages},
+                {"evaluations", evals}});
+  } else {
+    TextTable st{{"stage", "parameters", "evaluations", "runs", "status", "wall s", "Jacobian cond."}, {}};
+    for (const auto& x : r.stages) {
+      std::string params;
+      for (std::size_t j = 0; j < x.spec.parameters.size(); ++j)
+        params += (j ? ", " : "") + std::string(calib::to_string(x.spec.parameters[j])) + " " +
+                  show(x.spec.parameters[j], x.start[j]) + " -> " + show(x.spec.parameters[j], x.best[j]);
+      st.rows.push_back({x.spec.name, params, std::to_string(x.evaluations), std::to_string(x.runs), x.status,
+                         fixed(x.wall_seconds, 1), std::isfinite(x.jacobian_condition) ? fixed(x.jacobian_condition, 2) : "n/a"});
+    }
+    TextTable pt{{"property", "target", "simulated", "error", "tolerance"}, {}};
+    for (auto p : kAll)
+      if (auto v = r.targets.value(p))
+        pt.rows.push_back({std::string(calib::to_string(p)), show(p, *v), show(p, r.value(p)), pct(r.rel_error(p)),
+                           fixed(100.0 * r.targets.tolerance(p), 1) + " %"});
+    std::cout << r.mix << ": " << (r.converged ? "converged" : "NOT converged") << " after " << r.total_evaluations
+              << " evaluations (" << r.total_runs << " runs, " << r.failed_runs << " failed), " << fixed(r.wall_seconds, 1)
+              << " s\n"
+              << st.render() << pt.render();
+  }
+  return r.converged ? 0 : 3;
+}
+
+}  // namespace
+
+void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
+  auto a = std::make_shared<PropertyArgs>();
+  auto* cmd = app.add_subcommand("calibrate-properties",
+                                 "Calibrate E_bar, kn/ks to E, nu (stiffness first), then sigma_c, c to UCS and tensile strength");
+  cmd->add_option("--mix", a->mix, "mix name, e.g. \"Gravel A\"")->required();
+  cmd->add_option("--csv", a->csv, "mix table (default: bundled datasets/no_fines_concrete.csv)");
+  cmd->add_option("--target-e-gpa", a->target_e_gpa, "target Young's modulus [GPa] (moves E_c = E_bar)");
+  cmd->add_option("--target-poisson", a->target_poisson, "target Poisson's ratio (moves kn/ks of contacts and bonds)");
+  cmd->add_option("--target-ucs-mpa", a->target_ucs_mpa, "target compressive strength [MPa]");
+  cmd->add_option("--target-tensile-mpa", a->target_tensile_mpa,
+                  "target tensile strength [MPa] (with --target-ucs-mpa: sigma_c and c move separately)");
+  cmd->add_option("--tensile-test", a->tensile_test, "tension (direct, default: same packings as the UCS) or brazilian (disc D x D/2)")
+      ->check(CLI::IsMember({"tension", "brazilian"}));
+  cmd->add_option("--e-tol", a->e_tol, "relative tolerance on E (default 0.02)");
+  cmd->add_option("--poisson-tol", a->poisson_tol, "relative tolerance on nu (default 0.05)");
+  cmd->add_option("--strength-tol", a->strength_tol, "relative tolerance on the strengths (default 0.02)");
+  cmd->add_option("--start-modulus-gpa", a->start_modulus_gpa, "start E_c = E_bar [GPa] (default 30)");
+  cmd->add_option("--start-stiffness-ratio", a->start_stiffness_ratio, "start kn/ks (default 2)");
+  cmd->add_option("--start-pb-strength-mpa", a->start_strength,
+                  "start sigma_c [MPa], or 'estimator' (default: seed 000 Table 3 at the target UCS or the mix's fc)");
+  cmd->add_option("--start-cohesion-ratio", a->start_cohesion_ratio, "start c / sigma_c (default 0.85)");
+  cmd->add_option("--seeds", a->seeds, "packings per test and evaluation (default 3)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--first-seed", a->first_seed, "first packing seed (default 1)");
+  cmd->add_option("--resolution", a->resolution, "coarse|normal|fine")->check(CLI::IsMember({"coarse", "normal", "fine"}));
+  cmd->add_option("--particles", a->particles, "particle count of the UCS specimen (overrides --resolution)");
+  cmd->add_option("--size-mm", a->size_mm, "cube edge in mm (default 150)");
+  cmd->add_option("--max-evals", a->max_evals, "evaluation budget per stage (default 12)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--backend", a->backend, "dem (default) or standin (a cheap known law, for demonstrations and tests)")
+      ->check(CLI::IsMember({"dem", "standin"}));
+  cmd->add_option("--cache-dir", a->cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
+  cmd->add_option("--threads", a->threads, "runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--h5", a->h5, "write the record (demcal/properties/1) to this HDF5 file");
+  cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
+  cmd->callback([a, cmd, &ctx] {
+    a->command_line = "demcal calibrate-properties";
+    for (const CLI::Option* opt : cmd->get_options()) {
+      if (opt->count() == 0 || opt->get_name() == "--help") continue;
+      a->command_line += " " + opt->get_name();
+      for (const auto& v : opt->results()) a->command_line += " \"" + v + "\"";
+    }
+    ctx.exit_code = run(*a, cmd);
+  });
+}
+
+}  // namespace demcal::cli
