@@ -96,14 +96,17 @@ double prior_elasticity(MacroProperty q, MicroParameter p) {
   // (quasi-static response; our DEM: d ln(UCS) / d ln(sigma_pb) = 1.0-1.03, README "Calibration").
   // Cross terms measured on our DEM (Gravel A, coarse, seed 1; docs/validation.md): kn/ks 2 -> 3 gave
   // E -12 % (-0.31), nu +28 % (+0.60); c x 1.5 gave UCS +29 % (0.63), sigma_t (direct tension) 0 %;
-  // sigma_c x 1.5 (c kept) gave UCS +49 % (0.99) and sigma_t +50 % (1.00).
+  // sigma_c x 1.5 (c kept) gave UCS +49 % (0.99) and sigma_t +50 % (1.00). Near c / sigma_c = 1.25 the
+  // UCS follows sigma_c far less (0.28) and c about 0.45: the failure mode shifts between tension and
+  // shear, so the prior splits the UCS elasticity evenly (0.5 + 0.5 = 1, the scaling law) and the
+  // Broyden updates learn the local one.
   switch (q) {
     case MacroProperty::YoungModulus:
       return p == MicroParameter::Modulus ? 1.0 : p == MicroParameter::StiffnessRatio ? -0.3 : 0.0;
     case MacroProperty::PoissonRatio: return p == MicroParameter::StiffnessRatio ? 0.6 : 0.0;
     case MacroProperty::CompressiveStrength:
-      return p == MicroParameter::StrengthScale ? 1.0 : p == MicroParameter::Cohesion ? 0.6
-             : p == MicroParameter::TensileStrength ? 1.0 : 0.0;
+      return p == MicroParameter::StrengthScale ? 1.0 : p == MicroParameter::Cohesion ? 0.5
+             : p == MicroParameter::TensileStrength ? 0.5 : 0.0;
     case MacroProperty::TensileStrength:
       return p == MicroParameter::StrengthScale || p == MicroParameter::TensileStrength ? 1.0 : 0.0;
   }
@@ -179,7 +182,6 @@ std::vector<UcsTask> PropertySpec::tasks(const dem::MaterialParams& trial, bool 
       t.genesis.seed = first_seed + k;
       t.genesis.threads = 1;
       t.genesis.progress = nullptr;
-      t.genesis.contact = material.contact;  // the packing does not follow the calibrated stiffness
       t.material = trial;
       t.uniaxial = uniaxial;
       t.brazilian = brazilian;
@@ -403,27 +405,36 @@ struct StageRun {
 
   // Steps 2 (prior Newton) and the Broyden steps after it: J += (dr - J dy) dy^T / (dy^T dy)
   // (Broyden 1965, "good" update) from each new evaluation, the next Newton step from the best
-  // point. Stops (for COBYLA to take over) when a step fails to halve the minimax error.
-  void newton_broyden() {
+  // point. Hands over to COBYLA after two steps in a row that did not improve the best point, or
+  // after kMaxBroyden steps. Returns the last Newton step taken from the best point (COBYLA's scale).
+  std::vector<double> newton_broyden() {
+    constexpr int kMaxBroyden = 6;
     Eigen::MatrixXd J = prior_jacobian();
-    std::size_t from = mine.back();
+    std::vector<double> last_step(n(), 0.1);
     const char* label = "prior Newton";
-    for (int k = 0; k < 4 && !done() && usable(all[from]); ++k) {
-      const double before = minimax(all[best()]);
+    int misses = 0;
+    for (int k = 0; k < kMaxBroyden && !done(); ++k) {
+      const std::size_t from = best();
+      if (!usable(all[from])) break;
+      const double before = minimax(all[from]);
+      const std::vector<double> yf = y_of(all[from]);
+      const std::vector<double> target = newton_step(J, all[from]);
+      for (std::size_t j = 0; j < n(); ++j) last_step[j] = std::fabs(target[j] - yf[j]);
       const std::size_t count = mine.size();
-      evaluate(newton_step(J, all[from]), label);
+      evaluate(target, label);
+      label = "Broyden";
       if (mine.size() == count) break;  // the step landed on a point already evaluated (a bound)
       const PropertyEvaluation& e = all[mine.back()];
       if (!usable(e)) break;
-      const Eigen::VectorXd y_new = Eigen::Map<const Eigen::VectorXd>(y_of(e).data(), static_cast<Eigen::Index>(n()));
-      const std::vector<double> yf = y_of(all[from]);
-      const Eigen::VectorXd dy = y_new - Eigen::Map<const Eigen::VectorXd>(yf.data(), static_cast<Eigen::Index>(n()));
+      const std::vector<double> ye = y_of(e);
+      const Eigen::VectorXd dy = Eigen::Map<const Eigen::VectorXd>(ye.data(), static_cast<Eigen::Index>(n())) -
+                                 Eigen::Map<const Eigen::VectorXd>(yf.data(), static_cast<Eigen::Index>(n()));
       const Eigen::VectorXd dr = log_residuals(e) - log_residuals(all[from]);
       if (dy.squaredNorm() > 0.0) J += (dr - J * dy) * dy.transpose() / dy.squaredNorm();
-      if (minimax(e) > 0.5 * before) break;
-      from = best();
-      label = "Broyden";
+      misses = minimax(e) < before ? 0 : misses + 1;
+      if (misses >= 2) break;
     }
+    return last_step;
   }
 
   // NLopt COBYLA, minimax form, from y_best with scale S (see properties.hpp). Returns how it ended.
@@ -532,15 +543,12 @@ struct StageRun {
                     stage.properties.end();
     evaluate(y0, "start");
     std::string note;
-    newton_broyden();
+    const std::vector<double> last_step = newton_broyden();
     if (!done()) {
-      // COBYLA from the best point, on the scale of the last step taken (at least 0.02 in ln).
+      // COBYLA from the best point, on the scale of the last Newton step (0.02 to 0.25 in ln).
       const std::vector<double> yb = y_of(all[best()]);
-      std::vector<double> scale(n(), 0.1);
-      if (mine.size() >= 2) {
-        const auto ya = y_of(all[mine[mine.size() - 2]]), yc = y_of(all[mine.back()]);
-        for (std::size_t j = 0; j < n(); ++j) scale[j] = std::max(0.02, std::fabs(yc[j] - ya[j]));
-      }
+      std::vector<double> scale(n());
+      for (std::size_t j = 0; j < n(); ++j) scale[j] = std::clamp(last_step[j], 0.02, 0.25);
       note = cobyla(yb, scale);
     }
     const std::size_t b = best();

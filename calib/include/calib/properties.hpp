@@ -13,8 +13,10 @@
 ///
 /// Each stage solves a small square system r(y) = 0, y = ln(parameters), r_i = ln(simulated_i /
 /// target_i), each simulated value a mean over K packings. The packings are the same at every
-/// evaluation (same seeds; genesis does not depend on the calibrated parameters: genesis.contact
-/// stays the start material's), so r is a smooth function of y (common random numbers).
+/// evaluation (same seeds; genesis does not depend on the calibrated parameters: it uses
+/// PropertySpec::genesis.contact, the default contact unless set, not the trial material), so r is a
+/// smooth function of y (common random numbers), and `demcal simulate` with the default contact
+/// makes the same packings.
 ///
 /// The search of one stage (every evaluation is one Executor batch: K UCS runs, plus K tensile runs
 /// when the stage targets sigma_t):
@@ -23,10 +25,12 @@
 ///     E proportional to E_bar (all stiffnesses scale together), strengths proportional to the bond
 ///     strengths (sigma_c and c together), and the cross terms measured on our DEM (coarse, Gravel A;
 ///     docs/validation.md "Multi-property calibration");
-///  3. if that misses, NLopt LN_COBYLA on the minimax form: minimise t subject to
-///     -t <= r_i(y) / tau_i <= t (tau_i = ln(1 + tolerance_i)), from the better of the two points,
-///     preconditioned y = y_best + S z with S the Newton step taken (at least 0.05 per parameter),
-///     initial step 1. COBYLA's linear models on n + 1 points are a secant (Broyden-like) Jacobian
+///  3. Broyden steps (Broyden 1965, "good" update of the Jacobian from each new evaluation, the next
+///     Newton step from the best point) while they improve the best point (up to 6; two misses in a
+///     row end them);
+///  4. if that still misses, NLopt LN_COBYLA on the minimax form: minimise t subject to
+///     -t <= r_i(y) / tau_i <= t (tau_i = ln(1 + tolerance_i)), from the best point, preconditioned
+///     y = y_best + S z with S the last Newton step (0.02 to 0.25 per parameter, in ln), initial step 1. COBYLA's linear models on n + 1 points are a secant (Broyden-like) Jacobian
 ///     inside a trust region; its extra variable t costs no evaluation (evaluations are memoised on y).
 /// A stage stops when every |simulated / target - 1| <= tolerance at an evaluated point, when its
 /// budget is spent, or when COBYLA ends on its own (a target the model cannot reach, e.g. a UCS /
@@ -101,7 +105,8 @@ struct PropertySpec {
   dem::Mix mix;
   std::size_t seeds = 3;               ///< K packings per test and evaluation
   std::uint64_t first_seed = 1;
-  dem::GenesisOptions genesis;         ///< the UCS specimen (also the direct-tension specimen)
+  dem::GenesisOptions genesis;         ///< the UCS specimen (also the direct-tension specimen); its
+                                       ///< `contact` makes the packing (not the trial material's)
   dem::MaterialParams material;        ///< the start micro-parameters
   dem::lab::UniaxialOptions uniaxial;
   LabTest tensile_test = LabTest::DirectTension;  ///< DirectTension (same packings as the UCS) or Brazilian
@@ -123,7 +128,7 @@ struct PropertySpec {
 struct PropertyEvaluation {
   std::size_t stage = 0;               ///< index into PropertyCalibrationResult::stages
   std::size_t index = 0;               ///< 1-based within the stage
-  std::string step;                    ///< "start" | "prior Newton" | "cobyla"
+  std::string step;                    ///< "start" | "prior Newton" | "Broyden" | "cobyla"
   std::vector<double> parameters;      ///< the stage's parameters, SI
   dem::MaterialParams material;
   double young_modulus_pa = 0.0, poisson_ratio = 0.0, ucs_pa = 0.0, tensile_pa = 0.0;  ///< NaN: not measured
