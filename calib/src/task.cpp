@@ -103,6 +103,7 @@ json genesis_json(const dem::GenesisOptions& g) {
           {"isotropic_tolerance", g.isotropic_tolerance},
           {"equilibrium_ratio", g.equilibrium_ratio},
           {"min_coordination", g.min_coordination},
+          {"floaters", std::string(dem::to_string(g.floaters))},
           {"bond_gap_ratio", g.bond_gap_ratio},
           {"contact", contact_json(g.contact)},
           {"seed", g.seed},
@@ -126,6 +127,9 @@ dem::GenesisOptions genesis_from(const json& j) {
   g.isotropic_tolerance = j.at("isotropic_tolerance");
   g.equilibrium_ratio = j.at("equilibrium_ratio");
   g.min_coordination = j.at("min_coordination");
+  const auto floaters = dem::parse_floater_policy(j.at("floaters").get<std::string>());
+  if (!floaters) throw dem::InputError("task JSON: unknown floater policy");
+  g.floaters = *floaters;
   g.bond_gap_ratio = j.at("bond_gap_ratio");
   g.contact = contact_from(j.at("contact"));
   g.seed = j.at("seed");

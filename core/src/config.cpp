@@ -111,13 +111,18 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
   }
   if (const auto* t = r.section(root, "genesis")) {
     r.check_keys(*t, "genesis.", {"target_porosity", "isotropic_stress_mpa", "bond_gap_ratio", "min_coordination",
-                                  "max_size_ratio", "equilibrium_ratio"});
+                                  "max_size_ratio", "equilibrium_ratio", "floaters"});
     set(g.target_porosity, r.number(*t, "genesis.", "target_porosity", 0.2, 0.7));
     set(g.isotropic_stress_pa, r.number(*t, "genesis.", "isotropic_stress_mpa", 0, 100, true), units::kMPa);
     set(g.bond_gap_ratio, r.number(*t, "genesis.", "bond_gap_ratio", 0, 1));
     set(g.min_coordination, r.number(*t, "genesis.", "min_coordination", 0, 12));
     set(g.max_size_ratio, r.number(*t, "genesis.", "max_size_ratio", 1, 100, true));
     set(g.equilibrium_ratio, r.number(*t, "genesis.", "equilibrium_ratio", 0, 1, true));
+    if (auto f = r.text(*t, "genesis.", "floaters")) {
+      const auto policy = parse_floater_policy(*f);
+      if (!policy) r.fail(*t->get("floaters"), "genesis.floaters", "expected \"enlarge\" or \"remove\"");
+      g.floaters = *policy;
+    }
   }
   MaterialParams& m = c.material;
   if (const auto* t = r.section(root, "contact")) {

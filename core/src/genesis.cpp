@@ -164,6 +164,215 @@ std::vector<std::size_t> spatial_order(const std::vector<Vec3>& x, double cell) 
   return order;
 }
 
+// Surface gap between particles i and j (< 0: overlap), in the arithmetic System::install_bonds uses.
+double surface_gap(const Particles& p, std::uint32_t i, std::uint32_t j) {
+  return norm(p.position_m[j] - p.position_m[i]) - p.radius_m[i] - p.radius_m[j];
+}
+
+// Neighbours of every particle within the bond gap tolerance (the bond criterion of install_bonds).
+std::vector<std::uint32_t> bond_coordination(const Particles& p, double gap_tol) {
+  std::vector<std::uint32_t> near(p.size(), 0);
+  for (const Pair& pr : find_pairs(p.position_m, p.radius_m, gap_tol))
+    if (surface_gap(p, pr[0], pr[1]) <= gap_tol) {
+      ++near[pr[0]];
+      ++near[pr[1]];
+    }
+  return near;
+}
+
+// Cap on a floater's enlarged radius: 1.5x its radius and not above the largest radius of the
+// grading (Potyondy & Cundall 2004 enlarge floaters so that they gain contacts; the cap keeps d_max
+// and bounds how far any one particle departs from the sampled grading).
+constexpr double kMaxFloaterGrowth = 1.5;
+constexpr int kFloaterGrowthSteps = 10;  // radii tried: r, r (1 + 0.05 k), ..., the cap
+constexpr std::size_t kFloaterCandidates = 12;  // nearest others whose triples are tried (24 for pairs)
+
+struct FloaterCount {
+  std::size_t moved = 0, enlarged = 0, removed = 0;  // moved: fixed at their own radius
+};
+
+// Centres at distance rho[0..2] from the three centres c[0..2] (trilateration; 0 or 2 solutions).
+int trilaterate(const std::array<Vec3, 3>& c, const std::array<double, 3>& rho, std::array<Vec3, 2>& out) {
+  const Vec3 e21 = c[1] - c[0], e31 = c[2] - c[0];
+  const double d = norm(e21);
+  if (!(d > 0.0)) return 0;
+  const Vec3 ex = e21 * (1.0 / d);
+  const double i = dot(ex, e31);
+  const Vec3 t = e31 - ex * i;
+  const double j = norm(t);
+  if (!(j > 1e-9 * d)) return 0;  // collinear
+  const Vec3 ey = t * (1.0 / j);
+  const Vec3 ez = cross(ex, ey);
+  const double x = (rho[0] * rho[0] - rho[1] * rho[1] + d * d) / (2.0 * d);
+  const double y = (rho[0] * rho[0] - rho[2] * rho[2] + i * i + j * j) / (2.0 * j) - (i / j) * x;
+  const double z2 = rho[0] * rho[0] - x * x - y * y;
+  if (z2 < 0.0) return 0;
+  const double z = std::sqrt(z2);
+  out[0] = c[0] + ex * x + ey * y + ez * z;
+  out[1] = c[0] + ex * x + ey * y - ez * z;
+  return 2;
+}
+
+// Floater elimination, one deterministic pass in index order (Potyondy & Cundall 2004 enlarge the
+// floaters in place and cycle; in our fixed vessel that locked in tens of MPa, see README). Each
+// floater is moved within its cage, by at most rmax / 2, to a place where three neighbours lie at
+// half the bond gap, overlapping nothing and no deeper into a vessel wall than touching, and keeping
+// the neighbours it already had; where no such place exists at its radius it is enlarged in steps of
+// 5 % up to the cap. Gaps use the moves and radii of the earlier floaters; a move never takes a
+// particle away from a neighbour, an enlargement only shrinks gaps, so no new floater is made. No
+// force is created, and nothing depends on the thread count. Returns the floaters fixed.
+std::size_t fix_floaters(System& s, const std::vector<std::uint32_t>& near, int k, double gap_tol, double rmax,
+                         std::vector<std::uint8_t>& grown_flag) {
+  Particles& p = s.particles;
+  const std::size_t n = p.size();
+  const double max_move = rmax;  // within its cage: no farther than the largest radius
+  // Cell grid on the positions at the start of the pass: a neighbour within reach of a moved and
+  // enlarged floater (centres <= 2 rmax + gap_tol apart, each moved <= max_move) is in the 27 cells.
+  const double cell = 2.0 * rmax + gap_tol + 2.0 * max_move;
+  auto cell_of = [&](const Vec3& x) {
+    return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(x.x / cell)),
+                                       static_cast<std::int64_t>(std::floor(x.y / cell)),
+                                       static_cast<std::int64_t>(std::floor(x.z / cell))};
+  };
+  std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> grid;
+  for (std::uint32_t i = 0; i < n; ++i) grid[cell_of(p.position_m[i])].push_back(i);
+  std::size_t fixed = 0;
+  std::vector<std::uint32_t> around, keep_near;
+  std::vector<std::pair<double, std::uint32_t>> nearest;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (near[i] >= static_cast<std::uint32_t>(k)) continue;
+    around.clear();
+    const auto c = cell_of(p.position_m[i]);
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+          if (const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz}); it != grid.end())
+            for (std::uint32_t j : it->second)
+              if (j != i) around.push_back(j);
+    std::sort(around.begin(), around.end());
+    const Vec3 x0 = p.position_m[i];
+    const double r0 = p.radius_m[i];
+    keep_near.clear();
+    for (std::uint32_t j : around)
+      if (norm(p.position_m[j] - x0) - r0 - p.radius_m[j] <= gap_tol) keep_near.push_back(j);
+    const double cap = std::min(kMaxFloaterGrowth * r0, rmax);
+    bool done = false;
+    for (int step = 0; step <= kFloaterGrowthSteps && !done; ++step) {
+      const double R = step == 0 ? r0 : std::min(r0 * (1.0 + 0.05 * step), cap);
+      if (step > 0 && R <= r0 * (1.0 + 0.05 * (step - 1))) break;  // the cap was reached
+      nearest.clear();
+      for (std::uint32_t j : around) {
+        const double gap = norm(p.position_m[j] - x0) - R - p.radius_m[j];
+        if (gap <= max_move + gap_tol) nearest.emplace_back(gap, j);
+      }
+      std::sort(nearest.begin(), nearest.end());
+      double best = max_move;
+      Vec3 best_x;
+      bool found = false;
+      auto try_triple = [&](const std::array<std::uint32_t, 3>& t) {
+        std::array<Vec3, 3> centre;
+        std::array<double, 3> rho;
+        for (int q = 0; q < 3; ++q) {
+          centre[q] = p.position_m[t[q]];
+          rho[q] = R + p.radius_m[t[q]] + 0.5 * gap_tol;
+        }
+        std::array<Vec3, 2> sol;
+        const int ns = trilaterate(centre, rho, sol);
+        for (int q = 0; q < ns; ++q) {
+          const Vec3& x = sol[q];
+          const double move = norm(x - x0);
+          if (move >= best) continue;
+          bool ok = true;
+          for (const Wall& w : s.walls) {
+            Vec3 unused;
+            if (wall_distance(w, x, unused) < R) ok = false;
+          }
+          int within = 0;
+          for (std::size_t u = 0; ok && u < around.size(); ++u) {
+            const double gap = norm(p.position_m[around[u]] - x) - R - p.radius_m[around[u]];
+            if (gap < 0.0) ok = false;
+            if (gap <= 0.75 * gap_tol) ++within;
+          }
+          for (std::uint32_t j : keep_near)
+            if (ok && norm(p.position_m[j] - x) - R - p.radius_m[j] > 0.75 * gap_tol) ok = false;
+          if (!ok || within < k) continue;
+          best = move;
+          best_x = x;
+          found = true;
+        }
+      };
+      // Triples that contain the neighbours it has, the rest from the nearest others (a floater
+      // rolls on the neighbours it has until it meets new ones).
+      std::vector<std::uint32_t> others;
+      for (const auto& [gap, j] : nearest)
+        if (std::find(keep_near.begin(), keep_near.end(), j) == keep_near.end()) others.push_back(j);
+      const std::size_t m = others.size();
+      if (keep_near.size() >= 2) {
+        for (std::size_t a = 0; a < m; ++a) try_triple({keep_near[0], keep_near[1], others[a]});
+      } else if (keep_near.size() == 1) {
+        for (std::size_t a = 0; a < std::min<std::size_t>(m, 2 * kFloaterCandidates); ++a)
+          for (std::size_t b = a + 1; b < std::min<std::size_t>(m, 2 * kFloaterCandidates); ++b)
+            try_triple({keep_near[0], others[a], others[b]});
+      } else {
+        for (std::size_t a = 0; a < std::min(m, kFloaterCandidates); ++a)
+          for (std::size_t b = a + 1; b < std::min(m, kFloaterCandidates); ++b)
+            for (std::size_t e = b + 1; e < std::min(m, kFloaterCandidates); ++e)
+              try_triple({others[a], others[b], others[e]});
+      }
+      if (found) {
+        p.position_m[i] = best_x;
+        p.radius_m[i] = R;
+        if (R > r0) grown_flag[i] = 1;
+        ++fixed;
+        done = true;
+      }
+    }
+  }
+  return fixed;
+}
+
+// Floater treatment. Enlarge: one pass of fix_floaters; Remove: none. Then every particle still short
+// of min_coordination neighbours within the bond gap is removed; a removal can leave a neighbour
+// short, so the removal repeats until no floater is left.
+FloaterCount treat_floaters(System& s, const GenesisOptions& opt, double gap_tol, double rmax) {
+  FloaterCount c;
+  std::size_t fixed = 0;
+  const int k = opt.min_coordination;
+  if (k <= 0) return c;
+  Particles& p = s.particles;
+  const auto short_of = [&](std::uint32_t m) { return m < static_cast<std::uint32_t>(k); };
+  std::vector<std::uint8_t> grown(p.size(), 0);
+  if (opt.floaters == FloaterPolicy::Enlarge) {
+    const std::vector<std::uint32_t> near = bond_coordination(p, gap_tol);
+    if (std::any_of(near.begin(), near.end(), short_of)) {
+      fixed = fix_floaters(s, near, k, gap_tol, rmax, grown);
+      s.invalidate_neighbors();
+    }
+  }
+  for (;;) {
+    const std::vector<std::uint32_t> near = bond_coordination(p, gap_tol);
+    std::vector<std::uint8_t> keep(near.size(), 1);
+    std::size_t gone = 0;
+    for (std::size_t i = 0; i < near.size(); ++i)
+      if (short_of(near[i])) {
+        keep[i] = 0;
+        ++gone;
+      }
+    if (gone == 0) break;
+    c.removed += gone;
+    p.compact(keep);
+    std::size_t o = 0;
+    for (std::size_t i = 0; i < keep.size(); ++i)
+      if (keep[i]) grown[o++] = grown[i];
+    grown.resize(o);
+  }
+  c.enlarged = static_cast<std::size_t>(std::count(grown.begin(), grown.end(), std::uint8_t{1}));
+  // A fixed floater stays fixed (nothing it bonds to is moved away or removed: the removal cascade
+  // starts only at particles short of neighbours, and a fixed one has k at least).
+  c.moved = fixed - std::min(fixed, c.enlarged);
+  return c;
+}
+
 }  // namespace
 
 std::optional<Resolution> parse_resolution(std::string_view s) {
@@ -195,6 +404,14 @@ std::string_view to_string(Shape s) {
 std::optional<Shape> parse_shape(std::string_view s) {
   for (Shape k : {Shape::Cube, Shape::Cylinder, Shape::Prism, Shape::HollowBlock})
     if (s == to_string(k)) return k;
+  return std::nullopt;
+}
+
+std::string_view to_string(FloaterPolicy p) { return p == FloaterPolicy::Remove ? "remove" : "enlarge"; }
+
+std::optional<FloaterPolicy> parse_floater_policy(std::string_view s) {
+  if (s == "enlarge") return FloaterPolicy::Enlarge;
+  if (s == "remove") return FloaterPolicy::Remove;
   return std::nullopt;
 }
 
@@ -268,11 +485,12 @@ std::vector<std::string> SpecimenGeometry::validate() const {
 std::string packing_key(const std::vector<SieveFraction>& fractions, const GenesisOptions& o) {
   std::ostringstream s;
   s.precision(17);
-  s << "v2|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
+  s << "v3|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
     << to_string(o.resolution) << '|' << o.target_particles.value_or(-1.0) << '|' << o.cutoff_m.value_or(-1.0) << '|'
     << o.max_size_ratio << '|' << o.target_porosity << '|' << o.isotropic_stress_pa << '|' << o.isotropic_tolerance
     << '|' << o.equilibrium_ratio << '|' << o.min_coordination << '|' << o.bond_gap_ratio << '|'
-    << o.contact.effective_modulus_pa << '|' << o.contact.stiffness_ratio << '|' << o.seed;
+    << o.contact.effective_modulus_pa << '|' << o.contact.stiffness_ratio << '|' << o.seed << '|'
+    << to_string(o.floaters);
   for (const auto& f : fractions) s << '|' << f.lower_m << ',' << f.upper_m << ',' << f.mass_percent;
   // Appended for the newer shapes only, so that the keys of cube and cylinder packings are unchanged.
   if (o.geometry.shape == Shape::Prism || o.geometry.shape == Shape::HollowBlock) s << "|depth=" << o.geometry.depth_m;
@@ -468,22 +686,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
 
   // 4. Floaters: particles with fewer than min_coordination neighbours within the bond gap.
   const double gap_tol = opt.bond_gap_ratio * 2.0 * rmin;
-  std::vector<std::uint32_t> near(count, 0);
-  for (const Pair& pr : find_pairs(s.particles.position_m, s.particles.radius_m, gap_tol)) {
-    const double d = norm(s.particles.position_m[pr[1]] - s.particles.position_m[pr[0]]);
-    if (d - s.particles.radius_m[pr[0]] - s.particles.radius_m[pr[1]] <= gap_tol) {
-      ++near[pr[0]];
-      ++near[pr[1]];
-    }
-  }
-  std::vector<std::uint8_t> keep(count, 1);
-  std::size_t removed = 0;
-  for (std::size_t i = 0; i < count; ++i)
-    if (static_cast<int>(near[i]) < opt.min_coordination) {
-      keep[i] = 0;
-      ++removed;
-    }
-  s.particles.compact(keep);
+  const FloaterCount fc = treat_floaters(s, opt, gap_tol, rmax);
 
   Packing p;
   p.geometry = g;
@@ -492,7 +695,9 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   p.size_scale = scale * multiplier;
   p.lumped_mass_percent = dist.lumped_mass_percent;
   p.bond_gap_m = gap_tol;
-  p.floaters_removed = removed;
+  p.floaters_removed = fc.removed;
+  p.floaters_enlarged = fc.enlarged;
+  p.floaters_moved = fc.moved;
   p.steps = s.steps;
   p.isotropic_stress_pa = mean_wall_stress(s);
   p.unbalanced_force_ratio = final_ubf;

@@ -2,9 +2,14 @@
 // Grading sampling and specimen genesis (Potyondy & Cundall 2004 procedure; seed 000 Table 1 gradings).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <numeric>
+#include <string>
 
+#include "dem/config.hpp"
 #include "dem/error.hpp"
 #include "dem/genesis.hpp"
 #include "dem/grading.hpp"
@@ -90,6 +95,106 @@ TEST(Genesis, CylinderParticlesStayInsideTheMantle) {
     EXPECT_LT(rr + p.radius_m[i], R + 0.05 * p.radius_m[i]) << i;  // overlap with the mantle stays small
   }
   EXPECT_NEAR(p.vessel_volume_m3, 3.14159265358979 * 0.025 * 0.025 * 0.1, 1e-12);
+}
+
+// Floater treatment (Potyondy & Cundall 2004, floater elimination). One 300-particle cube per policy
+// and thread count, shared by the cases below.
+class Floaters : public ::testing::Test {
+ protected:
+  static dem::GenesisOptions options(dem::FloaterPolicy policy, int threads) {
+    dem::GenesisOptions o;
+    o.geometry.width_m = o.geometry.height_m = 0.05;
+    o.target_particles = 300;
+    o.floaters = policy;
+    o.threads = threads;
+    return o;
+  }
+  static const dem::Packing& packing(dem::FloaterPolicy policy, int threads) {
+    static const auto table = dem::load_mix_table(dem::bundled_mix_table());
+    static std::map<std::pair<int, int>, dem::Packing> cache;
+    const std::pair<int, int> key{static_cast<int>(policy), threads};
+    auto it = cache.find(key);
+    if (it == cache.end())
+      it = cache.emplace(key, dem::generate_packing(table.find("Light N").fractions, options(policy, threads))).first;
+    return it->second;
+  }
+  // Neighbours within the bond gap, by brute force and in the arithmetic of System::install_bonds.
+  static std::vector<int> bond_neighbours(const dem::Packing& p) {
+    std::vector<int> n(p.radius_m.size(), 0);
+    for (std::size_t i = 0; i < p.radius_m.size(); ++i)
+      for (std::size_t j = i + 1; j < p.radius_m.size(); ++j)
+        if (dem::norm(p.position_m[j] - p.position_m[i]) - p.radius_m[i] - p.radius_m[j] <= p.bond_gap_m) {
+          ++n[i];
+          ++n[j];
+        }
+    return n;
+  }
+};
+
+TEST_F(Floaters, EveryParticleLeftHasItsBondNeighboursAndEveryFloaterIsCounted) {
+  for (const auto policy : {dem::FloaterPolicy::Enlarge, dem::FloaterPolicy::Remove}) {
+    const dem::Packing& p = packing(policy, 1);
+    const std::vector<int> n = bond_neighbours(p);
+    for (std::size_t i = 0; i < n.size(); ++i)
+      ASSERT_GE(n[i], options(policy, 1).min_coordination) << dem::to_string(policy) << " particle " << i;
+    EXPECT_EQ(p.radius_m.size() + p.floaters_removed, 300u) << dem::to_string(policy);
+  }
+  EXPECT_EQ(packing(dem::FloaterPolicy::Remove, 1).floaters_enlarged, 0u);
+  EXPECT_EQ(packing(dem::FloaterPolicy::Remove, 1).floaters_moved, 0u);
+  std::printf("[ measured ] enlarge: %zu moved, %zu enlarged, %zu removed; remove: %zu removed\n",
+              packing(dem::FloaterPolicy::Enlarge, 1).floaters_moved,
+              packing(dem::FloaterPolicy::Enlarge, 1).floaters_enlarged,
+              packing(dem::FloaterPolicy::Enlarge, 1).floaters_removed,
+              packing(dem::FloaterPolicy::Remove, 1).floaters_removed);
+}
+
+TEST_F(Floaters, EnlargingKeepsMoreParticlesThanRemovingWithinTheCap) {
+  const dem::Packing& e = packing(dem::FloaterPolicy::Enlarge, 1);
+  const dem::Packing& r = packing(dem::FloaterPolicy::Remove, 1);
+  EXPECT_GT(e.floaters_moved + e.floaters_enlarged, 0u);
+  EXPECT_GT(e.radius_m.size(), r.radius_m.size());
+  EXPECT_LT(e.floaters_removed, r.floaters_removed);
+  EXPECT_NE(e.key, r.key);  // the policy is part of the cache key
+  // The enlargement cap: no particle above the largest particle of the remove packing (same sizes
+  // before the floater step, and the largest is never a floater that needs more than rmax).
+  const double rmax_e = *std::max_element(e.radius_m.begin(), e.radius_m.end());
+  const double rmax_r = *std::max_element(r.radius_m.begin(), r.radius_m.end());
+  EXPECT_LE(rmax_e, rmax_r * (1.0 + 1e-12));
+  EXPECT_GT(e.solid_volume_m3, r.solid_volume_m3);
+  // Nothing overlaps more than the 0.1 MPa packing did (moves and enlargements make no overlap).
+  auto max_overlap = [](const dem::Packing& p) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < p.radius_m.size(); ++i)
+      for (std::size_t j = i + 1; j < p.radius_m.size(); ++j)
+        m = std::max(m, p.radius_m[i] + p.radius_m[j] - dem::norm(p.position_m[j] - p.position_m[i]));
+    return m;
+  };
+  EXPECT_LE(max_overlap(e), max_overlap(r) * (1.0 + 1e-12));
+}
+
+TEST_F(Floaters, GenesisIsBitIdenticalWithOneAndTwoThreads) {
+  const dem::Packing& a = packing(dem::FloaterPolicy::Enlarge, 1);
+  const dem::Packing& b = packing(dem::FloaterPolicy::Enlarge, 2);
+  EXPECT_EQ(a.floaters_enlarged, b.floaters_enlarged);
+  EXPECT_EQ(a.floaters_moved, b.floaters_moved);
+  EXPECT_EQ(a.floaters_removed, b.floaters_removed);
+  EXPECT_EQ(a.steps, b.steps);
+  ASSERT_EQ(a.radius_m.size(), b.radius_m.size());
+  for (std::size_t i = 0; i < a.radius_m.size(); ++i) {
+    ASSERT_EQ(a.radius_m[i], b.radius_m[i]) << i;  // bit-identical, not approximately equal
+    ASSERT_EQ(a.position_m[i].x, b.position_m[i].x) << i;
+    ASSERT_EQ(a.position_m[i].y, b.position_m[i].y) << i;
+    ASSERT_EQ(a.position_m[i].z, b.position_m[i].z) << i;
+  }
+}
+
+TEST(GenesisConfig, FloaterPolicyIsAConfigKeyDefaultingToEnlarge) {
+  EXPECT_EQ(dem::default_simulation_config().genesis.floaters, dem::FloaterPolicy::Enlarge);
+  EXPECT_EQ(dem::parse_simulation_config("[genesis]\nfloaters = \"remove\"\n", "t.toml").genesis.floaters,
+            dem::FloaterPolicy::Remove);
+  EXPECT_THROW((void)dem::parse_simulation_config("[genesis]\nfloaters = \"shrink\"\n", "t.toml"), dem::InputError);
+  EXPECT_EQ(dem::parse_floater_policy(dem::to_string(dem::FloaterPolicy::Remove)), dem::FloaterPolicy::Remove);
+  EXPECT_FALSE(dem::parse_floater_policy("keep").has_value());
 }
 
 }  // namespace

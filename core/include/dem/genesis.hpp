@@ -2,7 +2,7 @@
 #pragma once
 /// Specimen genesis after Potyondy & Cundall (2004) and seed 002: particles from the grading placed
 /// at half size in a rigid vessel, radius expansion to a target porosity, frictionless relaxation,
-/// servo-controlled walls to a low isotropic stress, floater removal, particle density set so the
+/// servo-controlled walls to a low isotropic stress, floater enlargement (or removal), particle density set so the
 /// specimen matches the measured bulk density. Bonds are installed later (lab tests), so one packing
 /// serves any set of bond strengths.
 #include <cstdint>
@@ -24,11 +24,18 @@ namespace dem {
 enum class Shape { Cube, Cylinder, Prism, HollowBlock };
 /// Particle-count levels for a 150 mm cube (other sizes keep the same particles per volume).
 enum class Resolution { Coarse, Normal, Fine };
+/// What genesis does with a floater (fewer than `min_coordination` neighbours within the bond gap):
+/// Enlarge: move it within its cage (at most rmax) to a place where it has them without overlapping
+/// anything, enlarged in 5 % steps up to 1.5x (at most rmax) where its own radius cannot reach
+/// (after Potyondy & Cundall 2004, floater elimination; removed where neither works). Remove it.
+enum class FloaterPolicy { Enlarge, Remove };
 
 [[nodiscard]] std::optional<Resolution> parse_resolution(std::string_view s);  ///< coarse|normal|fine
 [[nodiscard]] std::string_view to_string(Resolution r);
 [[nodiscard]] std::string_view to_string(Shape s);  ///< cube|cylinder|prism|hollow-block
 [[nodiscard]] std::optional<Shape> parse_shape(std::string_view s);  ///< inverse of to_string
+[[nodiscard]] std::string_view to_string(FloaterPolicy p);  ///< enlarge|remove
+[[nodiscard]] std::optional<FloaterPolicy> parse_floater_policy(std::string_view s);  ///< inverse of to_string
 /// Target particle count of a level for the 150 mm cube: 2,000 / 20,000 / 100,000.
 [[nodiscard]] double target_particles_150mm_cube(Resolution r);
 
@@ -72,6 +79,7 @@ struct GenesisOptions {
   double isotropic_tolerance = 0.5;         ///< relative, on the mean wall stress (0.05-0.15 MPa by default)
   double equilibrium_ratio = 2e-2;          ///< mean unbalanced / mean contact force (1.5x accepted at the step limit); 2e-2 vs 2e-3 moved the coarse UCS by 0.1-0.8 % (README)
   int min_coordination = 3;                 ///< floaters: particles with fewer bond-able neighbours
+  FloaterPolicy floaters = FloaterPolicy::Enlarge;  ///< enlarge floaters (default) or remove them
   double bond_gap_ratio = 0.1;              ///< bonds across gaps < ratio * smallest diameter (seed 002)
   ContactParams contact;                    ///< stiffness; friction is 0 while compacting, on at rest
   std::uint64_t seed = 1;
@@ -94,7 +102,9 @@ struct Packing {
   double lumped_mass_percent = 0.0;
   double bond_gap_m = 0.0;         ///< gap tolerance to use when bonding
   std::uint64_t seed = 0;
-  std::size_t floaters_removed = 0;
+  std::size_t floaters_removed = 0;   ///< removed: floaters the enlargement cap could not fix (all with Remove)
+  std::size_t floaters_enlarged = 0;  ///< floaters moved and enlarged until they had min_coordination neighbours
+  std::size_t floaters_moved = 0;     ///< floaters moved (own radius) until they had them
   std::uint64_t steps = 0;
   double wall_seconds = 0.0;
   double isotropic_stress_pa = 0.0;  ///< reached at the end of genesis

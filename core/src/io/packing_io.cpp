@@ -77,6 +77,8 @@ void save_packing(const Packing& p, const std::filesystem::path& path, std::stri
     h5::write_attr(r, "bond_gap_m", p.bond_gap_m);
     h5::write_attr(r, "seed", static_cast<std::int64_t>(p.seed));
     h5::write_attr(r, "floaters_removed", static_cast<std::int64_t>(p.floaters_removed));
+    h5::write_attr(r, "floaters_enlarged", static_cast<std::int64_t>(p.floaters_enlarged));
+    h5::write_attr(r, "floaters_moved", static_cast<std::int64_t>(p.floaters_moved));
     h5::write_attr(r, "steps", static_cast<std::int64_t>(p.steps));
     h5::write_attr(r, "wall_seconds", p.wall_seconds);
     h5::write_attr(r, "isotropic_stress_pa", p.isotropic_stress_pa);
@@ -137,6 +139,9 @@ Packing load_packing(const std::filesystem::path& path, std::string_view expecte
   p.bond_gap_m = h5::read_attr_double(r, "bond_gap_m");
   p.seed = static_cast<std::uint64_t>(h5::read_attr_int(r, "seed"));
   p.floaters_removed = static_cast<std::size_t>(h5::read_attr_int(r, "floaters_removed"));
+  if (h5::has_attr(r, "floaters_enlarged"))  // absent in files written before floater enlargement
+    p.floaters_enlarged = static_cast<std::size_t>(h5::read_attr_int(r, "floaters_enlarged"));
+  if (h5::has_attr(r, "floaters_moved")) p.floaters_moved = static_cast<std::size_t>(h5::read_attr_int(r, "floaters_moved"));
   p.steps = static_cast<std::uint64_t>(h5::read_attr_int(r, "steps"));
   p.wall_seconds = h5::read_attr_double(r, "wall_seconds");
   p.isotropic_stress_pa = h5::read_attr_double(r, "isotropic_stress_pa");

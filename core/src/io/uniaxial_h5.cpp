@@ -83,6 +83,9 @@ void write_genesis_group(hid_t f, const GenesisOptions& go, const Packing& p) {
   h5::write_attr(gen.id(), "isotropic_stress_pa", p.isotropic_stress_pa);
   h5::write_attr(gen.id(), "bond_gap_m", p.bond_gap_m);
   h5::write_attr(gen.id(), "floaters_removed", static_cast<std::int64_t>(p.floaters_removed));
+  h5::write_attr(gen.id(), "floaters_enlarged", static_cast<std::int64_t>(p.floaters_enlarged));
+  h5::write_attr(gen.id(), "floaters_moved", static_cast<std::int64_t>(p.floaters_moved));
+  h5::write_attr(gen.id(), "floaters", std::string(to_string(go.floaters)));
   h5::write_attr(gen.id(), "steps", static_cast<std::int64_t>(p.steps));
   h5::write_attr(gen.id(), "wall_seconds", p.wall_seconds);
   h5::write_attr(gen.id(), "packing_key", p.key);
