@@ -418,7 +418,7 @@ std::optional<FloaterPolicy> parse_floater_policy(std::string_view s) {
 double target_particles_150mm_cube(Resolution r) {
   switch (r) {
     case Resolution::Coarse: return 2000.0;
-    case Resolution::Normal: return 20000.0;
+    case Resolution::Normal: return 20150.0;  // ~75 floaters stuck at the vessel walls are removed: >= 20,000 remain
     case Resolution::Fine: return 100000.0;
   }
   return 2000.0;

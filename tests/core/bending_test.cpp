@@ -51,12 +51,14 @@ class Bending : public ::testing::Test {
     cube_ = new dem::Packing(dem::generate_packing(mix.fractions, c));
     base_ = new dem::lab::BendingResult(bend(material(kSigma), true));
     strong_ = new dem::lab::BendingResult(bend(material(2.0 * kSigma)));
+    two_threads_ = new dem::lab::BendingResult(bend(material(kSigma), false, 2));
   }
   static void TearDownTestSuite() {
     delete beam_;
     delete cube_;
     delete base_;
     delete strong_;
+    delete two_threads_;
   }
 
   static dem::MaterialParams material(double sigma_pa) {
@@ -66,11 +68,11 @@ class Bending : public ::testing::Test {
     return m;
   }
 
-  static dem::lab::BendingResult bend(const dem::MaterialParams& m, bool keep_state = false) {
+  static dem::lab::BendingResult bend(const dem::MaterialParams& m, bool keep_state = false, int threads = 1) {
     dem::lab::BendingOptions b;
     b.layout = dem::lab::BendingLayout::ThreePoint;
     b.fibre_strain_rate_per_s = kFibreRate;
-    b.threads = 1;
+    b.threads = threads;
     b.keep_final_state = keep_state;
     auto r = dem::lab::run_bending(*beam_, density_, m, b);
     EXPECT_TRUE(r.ok) << r.message;
@@ -82,6 +84,7 @@ class Bending : public ::testing::Test {
   static inline dem::Packing* cube_ = nullptr;
   static inline dem::lab::BendingResult* base_ = nullptr;
   static inline dem::lab::BendingResult* strong_ = nullptr;
+  static inline dem::lab::BendingResult* two_threads_ = nullptr;
   static inline double density_ = 0.0;
 };
 
@@ -180,6 +183,14 @@ TEST_F(Bending, ThreePointBeamAgainstBeamTheoryBondStrengthAndItsRecord) {
   {
     SCOPED_TRACE("HDF5 record");
     hdf5_record_holds_the_summary_and_the_curve(base_, beam_, density_);
+  }
+  {
+    SCOPED_TRACE("1 and 2 threads give the bit-identical run");
+    EXPECT_EQ(two_threads_->peak_force_n, base_->peak_force_n);
+    EXPECT_EQ(two_threads_->flexural_strength_pa, base_->flexural_strength_pa);
+    EXPECT_EQ(two_threads_->broken_tension, base_->broken_tension);
+    EXPECT_EQ(two_threads_->broken_shear, base_->broken_shear);
+    EXPECT_EQ(two_threads_->steps, base_->steps);
   }
 }
 

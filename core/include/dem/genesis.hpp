@@ -36,7 +36,8 @@ enum class FloaterPolicy { Enlarge, Remove };
 [[nodiscard]] std::optional<Shape> parse_shape(std::string_view s);  ///< inverse of to_string
 [[nodiscard]] std::string_view to_string(FloaterPolicy p);  ///< enlarge|remove
 [[nodiscard]] std::optional<FloaterPolicy> parse_floater_policy(std::string_view s);  ///< inverse of to_string
-/// Target particle count of a level for the 150 mm cube: 2,000 / 20,000 / 100,000.
+/// Target particle count of a level for the 150 mm cube: 2,000 / 20,150 / 100,000 asked of genesis
+/// (normal: the ~0.4 % of floaters stuck at the vessel walls are removed, so >= 20,000 remain).
 [[nodiscard]] double target_particles_150mm_cube(Resolution r);
 
 /// A vertical cylindrical void of a hollow block (axis along z through (x, y)).
