@@ -167,6 +167,7 @@ dem::lab::UniaxialOptions uniaxial_from(const json& j) {
 
 json brazilian_json(const dem::lab::BrazilianOptions& b) {
   return {{"loading_rate_per_s", b.loading_rate_per_s}, {"platen_friction", b.platen_friction},
+          {"jaw_radius_ratio", b.jaw_radius_ratio},
           {"stop_fraction", b.stop_fraction},           {"max_strain", b.max_strain},
           {"time_step_safety", b.time_step_safety},     {"sample_every_steps", b.sample_every_steps},
           {"bond_seed", b.bond_seed},                   {"threads", b.threads},
@@ -177,6 +178,7 @@ dem::lab::BrazilianOptions brazilian_from(const json& j) {
   dem::lab::BrazilianOptions b;
   b.loading_rate_per_s = j.at("loading_rate_per_s");
   b.platen_friction = j.at("platen_friction");
+  b.jaw_radius_ratio = j.at("jaw_radius_ratio");
   b.stop_fraction = j.at("stop_fraction");
   b.max_strain = j.at("max_strain");
   b.time_step_safety = j.at("time_step_safety");

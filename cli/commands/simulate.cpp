@@ -31,7 +31,7 @@ struct SimulateFlags {
   double pb_strength_mpa = NAN, sdev_fraction = NAN, strain_rate = NAN, width_mm = NAN, height_mm = NAN;
   double depth_mm = NAN, void_diameter_mm = NAN, span_mm = NAN, roller_radius_mm = NAN, fibre_rate = NAN;
   int void_count = -1;
-  double target_particles = NAN;
+  double target_particles = NAN, jaw_radius_ratio = NAN;
   long long seed = -1;
   int threads = 0;
   bool json = false, quiet = false;
@@ -111,6 +111,7 @@ int report_brazilian(const SimulateFlags& f, const dem::SimulationConfig& cfg, c
                      const dem::Packing& packing, Progress& progress) {
   dem::lab::BrazilianOptions o;
   if (f.has("--strain-rate-per-s")) o.loading_rate_per_s = f.strain_rate;
+  if (f.has("--jaw-radius-ratio")) o.jaw_radius_ratio = f.jaw_radius_ratio;
   o.stop_fraction = cfg.test.stop_fraction;
   o.time_step_safety = cfg.test.time_step_safety;
   o.bond_seed = cfg.seed;
@@ -139,6 +140,7 @@ int report_brazilian(const SimulateFlags& f, const dem::SimulationConfig& cfg, c
                      {"diameter_mm", r.diameter_m * 1e3},
                      {"thickness_mm", r.thickness_m * 1e3},
                      {"loading_rate_per_s", o.loading_rate_per_s},
+                     {"jaw_radius_ratio", o.jaw_radius_ratio},
                      {"particles", r.particles},
                      {"bonds", r.bonds},
                      {"bonds_broken_tension", r.broken_tension},
@@ -304,6 +306,12 @@ int run_simulate(const SimulateFlags& f) {
   if (f.test == "tension" && geo.shape == dem::Shape::HollowBlock)
     throw dem::InputError("--shape: the tension test needs a cube, prism or cylinder, not a hollow block");
   if (auto e = geo.validate(); !e.empty()) throw dem::InputError("--shape " + std::string(dem::to_string(geo.shape)) + ": " + e.front());
+  if (f.has("--jaw-radius-ratio")) {
+    if (f.test != "brazilian") throw dem::InputError("--jaw-radius-ratio needs --test brazilian");
+    dem::lab::BrazilianOptions probe;
+    probe.jaw_radius_ratio = f.jaw_radius_ratio;
+    if (const auto e = probe.validate(); !e.empty()) throw dem::InputError("--jaw-radius-ratio: " + e.front());
+  }
   if (f.test != "uniaxial" && f.test != "bending3" && f.test != "bending4" && f.test != "brazilian" && f.test != "tension")
     throw dem::InputError("--test: '" + f.test + "' is not uniaxial|bending3|bending4|brazilian|tension");
   const bool bending = f.test == "bending3" || f.test == "bending4";
@@ -472,6 +480,8 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--strain-rate-per-s", flags->strain_rate,
                   "loading rate [1/s]: platen strain rate (uniaxial, default 0.5), closure / D (brazilian, default 0.05), "
                   "grip opening / gauge length (tension, default 0.05)");
+  sub->add_option("--jaw-radius-ratio", flags->jaw_radius_ratio,
+                  "brazilian: 0 = flat platens (default); > 1 = curved ISRM jaws of this radius / disc radius (ISRM: 1.5)");
   sub->add_option("--measure-spheres", flags->measure_spheres,
                   "measurement spheres across the mid-section: stress profile at the peak in the JSON/HDF5 (0 = none)");
   sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)");
@@ -482,7 +492,7 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->callback([flags, sub, &ctx, &app] {
     for (const char* name : {"--pb-strength-mpa", "--width-mm", "--height-mm", "--target-particles", "--sdev-fraction",
                              "--strain-rate-per-s", "--depth-mm", "--void-diameter-mm", "--span-mm", "--roller-radius-mm",
-                             "--fibre-strain-rate-per-s"})
+                             "--fibre-strain-rate-per-s", "--jaw-radius-ratio"})
       if (sub->get_option(name)->count() > 0) flags->given.insert(name);
     flags->command_line = "demcal simulate";
     for (const auto& s : app.remaining()) flags->command_line += " " + s;

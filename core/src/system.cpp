@@ -302,7 +302,7 @@ void System::compute_walls() {
       if (mu > 0.0) {
         // Velocity of the particle's contact point relative to the wall, in the contact plane.
         const Vec3 vw = wall.shape == WallShape::Plane            ? wall.velocity_mps
-                        : wall.shape == WallShape::CylinderInside ? n * (-wall.radial_velocity_mps)
+                        : wall.shape == WallShape::CylinderInside ? wall.velocity_mps + n * (-wall.radial_velocity_mps)
                                                                   : wall.velocity_mps + n * wall.radial_velocity_mps;
         const Vec3 lever = n * (-(r - 0.5 * overlap));
         const Vec3 vc = p.velocity_mps[i] + cross(p.angular_velocity_radps[i], lever) - vw;

@@ -79,7 +79,12 @@ TEST(LabCli, UnknownTestWrongShapeAndBadSphereCountAreRefused) {
   const auto c = demcal("simulate --measure-spheres -2" + base);
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find("--measure-spheres"), std::string::npos) << c.err;
-  for (const auto* run : {&a, &b, &c}) EXPECT_LT(run->seconds, 5.0);  // refused before the genesis
+  const auto d = demcal("simulate --test brazilian --jaw-radius-ratio 0.9" + base);  // narrower than the disc
+  EXPECT_EQ(d.exit_code, 2);
+  EXPECT_NE(d.err.find("--jaw-radius-ratio"), std::string::npos) << d.err;
+  const auto e = demcal("simulate --test uniaxial --jaw-radius-ratio 1.5" + base);  // jaws are a Brazilian option
+  EXPECT_EQ(e.exit_code, 2);
+  for (const auto* run : {&a, &b, &c, &d, &e}) EXPECT_LT(run->seconds, 5.0);  // refused before the genesis
 }
 
 }  // namespace

@@ -140,6 +140,36 @@ TEST(BrazilianInput, ACubeOrANegativeRateIsRefused) {
   EXPECT_THROW((void)dem::lab::run_brazilian(p, 2000.0, m, opt), dem::InputError);
   opt.loading_rate_per_s = 0.05;
   EXPECT_THROW((void)dem::lab::run_brazilian(p, -1.0, m, opt), dem::InputError);
+  opt.jaw_radius_ratio = 0.8;  // a jaw narrower than the disc
+  EXPECT_FALSE(opt.validate().empty());
+  EXPECT_THROW((void)dem::lab::run_brazilian(p, 2000.0, m, opt), dem::InputError);
+}
+
+// Curved ISRM jaws (radius 1.5 R): placed so that no particle pierces them, so the load starts from
+// zero; the load spreads over an arc instead of entering through the one or two particles a flat
+// platen touches, so the disc carries more before it fails (ISRM 1978's reason for the jaws). Same
+// disc, bonds and rate as the flat case; the stress is still 2F / (pi D t) with F along the load.
+TEST_F(Brazilian, CurvedJawsStartUnloadedAndCarryMoreThanFlatPlatens) {
+  dem::MaterialParams m;
+  m.bond.tensile_strength_pa = 10e6;
+  m.bond.cohesion_pa = 8.5e6;
+  dem::lab::BrazilianOptions opt;
+  opt.loading_rate_per_s = 0.5;
+  opt.keep_final_state = false;
+  opt.threads = 1;
+  const auto flat = dem::lab::run_brazilian(*packing_, density_, m, opt);
+  opt.jaw_radius_ratio = 1.5;
+  const auto jaws = dem::lab::run_brazilian(*packing_, density_, m, opt);
+  ASSERT_TRUE(flat.ok && jaws.ok) << flat.message << jaws.message;
+  ASSERT_TRUE(jaws.peak_found) << jaws.message;
+  std::printf("[ measured ] sigma_t flat %.3f MPa, curved jaws %.3f MPa; break distance / R %.2f vs %.2f; imbalance %.2f %%\n",
+              flat.tensile_strength_pa / 1e6, jaws.tensile_strength_pa / 1e6, flat.break_distance_along_load,
+              jaws.break_distance_along_load, 100 * jaws.platen_imbalance_at_peak);
+  ASSERT_FALSE(jaws.curve.empty());
+  EXPECT_LT(jaws.curve.front().force_n, 0.01 * jaws.peak_force_n) << "a jaw pierced a particle at the start";
+  EXPECT_GT(jaws.tensile_strength_pa, flat.tensile_strength_pa);
+  EXPECT_LT(jaws.platen_imbalance_at_peak, 0.05);
+  EXPECT_DOUBLE_EQ(jaws.tensile_strength_pa, 2.0 * jaws.peak_force_n / (dem::units::kPi * jaws.diameter_m * jaws.thickness_m));
 }
 
 }  // namespace

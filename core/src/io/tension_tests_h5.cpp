@@ -92,6 +92,7 @@ void write_brazilian_h5(const std::filesystem::path& path, const LabRecordContex
     write_material_attrs(par.id(), *c.material);
     h5::write_attr(par.id(), "loading_rate_per_s", o.loading_rate_per_s);
     h5::write_attr(par.id(), "platen_friction", o.platen_friction);
+    h5::write_attr(par.id(), "jaw_radius_ratio", o.jaw_radius_ratio);
     h5::write_attr(par.id(), "stop_fraction", o.stop_fraction);
     h5::write_attr(par.id(), "max_strain", o.max_strain);
     h5::write_attr(par.id(), "time_step_safety", o.time_step_safety);

@@ -2,6 +2,7 @@
 #include "dem/lab/brazilian.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 
@@ -25,6 +26,8 @@ std::vector<std::string> BrazilianOptions::validate() const {
   if (sample_every_steps == 0) e.push_back("brazilian: sample_every_steps must be >= 1");
   if (measure_spheres < 0 || measure_spheres > 1000) e.push_back("brazilian: measure_spheres outside [0, 1000]");
   if (!(platen_friction >= 0.0 && platen_friction <= 10.0)) e.push_back("brazilian: platen_friction outside [0, 10]");
+  if (!(jaw_radius_ratio == 0.0 || (jaw_radius_ratio > 1.0 && jaw_radius_ratio <= 100.0)))
+    e.push_back("brazilian: jaw_radius_ratio must be 0 (flat platens) or in (1, 100] (ISRM curved jaws: 1.5)");
   return e;
 }
 
@@ -91,10 +94,31 @@ BrazilianResult run_brazilian(const Packing& packing, double bulk_density, const
     xmax = std::max(xmax, packing.position_m[i].x + packing.radius_m[i]);
   }
   Wall a, b;
-  a.point_m = {xmin, centre.y, centre.z};
-  a.normal = {1, 0, 0};
-  b.point_m = {xmax, centre.y, centre.z};
-  b.normal = {-1, 0, 0};
+  const bool curved = opt.jaw_radius_ratio > 0.0;
+  if (!curved) {
+    a.point_m = {xmin, centre.y, centre.z};
+    a.normal = {1, 0, 0};
+    b.point_m = {xmax, centre.y, centre.z};
+    b.normal = {-1, 0, 0};
+  } else {
+    // ISRM jaws: the inside of a cylinder of radius Rj (axis z) on each side, placed as close as no
+    // particle pierces it: axis x_a = min_i x_i + sqrt((Rj - r_i)^2 - dy_i^2), x_b = max_i of the mirror.
+    const double rj = opt.jaw_radius_ratio * radius;
+    double xa = std::numeric_limits<double>::infinity(), xb = -xa;
+    for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
+      const double dy = packing.position_m[i].y - centre.y, reach = rj - packing.radius_m[i];
+      const double dx = std::sqrt(std::max(0.0, reach * reach - dy * dy));
+      xa = std::min(xa, packing.position_m[i].x + dx);
+      xb = std::max(xb, packing.position_m[i].x - dx);
+    }
+    for (Wall* w : {&a, &b}) {
+      w->shape = WallShape::CylinderInside;
+      w->normal = {0, 0, 1};
+      w->radius_m = rj;
+    }
+    a.point_m = {xa, centre.y, centre.z};
+    b.point_m = {xb, centre.y, centre.z};
+  }
   s.walls = {a, b};
   s.material.wall.friction = opt.platen_friction;
   s.invalidate_neighbors();
@@ -112,8 +136,8 @@ BrazilianResult run_brazilian(const Packing& packing, double bulk_density, const
   if (!relax_specimen(s)) fail("relaxation");
   res.relax_steps = s.steps;
 
-  const double d0 = s.walls[1].point_m.x - s.walls[0].point_m.x;
-  const double v = 0.5 * opt.loading_rate_per_s * d0;
+  const double d0 = s.walls[1].point_m.x - s.walls[0].point_m.x;  // closure = d0 - current gap of the axes
+  const double v = 0.5 * opt.loading_rate_per_s * (curved ? xmax - xmin : d0);
   s.walls[0].velocity_mps = {v, 0, 0};
   s.walls[1].velocity_mps = {-v, 0, 0};
   const double zmid = 0.5 * (packing.box_min_m.z + packing.box_max_m.z);
@@ -129,8 +153,9 @@ BrazilianResult run_brazilian(const Packing& packing, double bulk_density, const
   LoadPoint last;
   auto point = [&](std::uint64_t k) {
     LoadPoint c;
-    c.force_a_n = s.walls[0].normal_force_n;
-    c.force_b_n = s.walls[1].normal_force_n;
+    // Load along x: the plane's normal force, or the x-component of the force on a curved jaw.
+    c.force_a_n = curved ? -s.walls[0].force_n.x : s.walls[0].normal_force_n;
+    c.force_b_n = curved ? s.walls[1].force_n.x : s.walls[1].normal_force_n;
     c.force_n = 0.5 * (c.force_a_n + c.force_b_n);
     c.stress_pa = to_stress * c.force_n;
     c.displacement_m = d0 - (s.walls[1].point_m.x - s.walls[0].point_m.x);

@@ -23,6 +23,11 @@ struct BrazilianOptions {
   /// platens through one particle on each side rolls out of the load line and unloads without a
   /// single bond breaking, so the platens hold it by friction.
   double platen_friction = 0.5;
+  /// 0: flat platens tangent to the disc. > 1: curved jaws (ISRM 1978 suggested method: jaw radius
+  /// 1.5 x the disc radius), i.e. the inside of a cylinder of radius ratio x R whose axis moves along
+  /// the load line; the load spreads over an arc as the disc flattens, so a coarse disc is not crushed
+  /// through the one or two particles a flat platen touches.
+  double jaw_radius_ratio = 0.0;
   double stop_fraction = 0.7;        ///< stop after the peak once the force < stop_fraction * peak
   double max_strain = 0.01;          ///< hard stop at this closure / diameter (reported as "no peak")
   double time_step_safety = 0.5;     ///< dt = safety * critical time step
