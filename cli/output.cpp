@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "output.hpp"
 
+#include "dem/lab/measurement.hpp"
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -54,5 +56,28 @@ std::string fixed(double v, int digits) {
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
   return buf;
 }
+
+// Measurement-sphere profile as JSON (MPa, mm), tension positive.
+nlohmann::json profile_json(const dem::lab::StressProfile& p, const char* line) {
+  nlohmann::json spheres = nlohmann::json::array();
+  for (std::size_t k = 0; k < p.spheres.size(); ++k) {
+    const auto& sp = p.spheres[k];
+    const auto& st = p.stress[k].stress_pa;
+    spheres.push_back({{"x_mm", sp.centre_m.x * 1e3},
+                       {"y_mm", sp.centre_m.y * 1e3},
+                       {"z_mm", sp.centre_m.z * 1e3},
+                       {"radius_mm", sp.radius_m * 1e3},
+                       {"particles", p.stress[k].particles},
+                       {"porosity", p.stress[k].porosity},
+                       {"sxx_mpa", st(0, 0) / 1e6},
+                       {"syy_mpa", st(1, 1) / 1e6},
+                       {"szz_mpa", st(2, 2) / 1e6},
+                       {"sxy_mpa", st(0, 1) / 1e6},
+                       {"syz_mpa", st(1, 2) / 1e6},
+                       {"szx_mpa", st(2, 0) / 1e6}});
+  }
+  return {{"line", line}, {"load_kn", p.load_n / 1e3}, {"step", p.step}, {"spheres", spheres}};
+}
+
 
 }  // namespace demcal::cli

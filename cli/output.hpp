@@ -7,6 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+namespace dem::lab {
+struct StressProfile;
+}
+
 namespace demcal::cli {
 
 /// Prints exactly one JSON object (and a newline) to stdout.
@@ -21,6 +25,10 @@ struct TextTable {
   std::vector<std::vector<std::string>> rows;
   [[nodiscard]] std::string render() const;
 };
+
+/// Measurement-sphere profile as JSON (MPa, mm; tension positive): `line`, `load_kn`, `step` and per
+/// sphere its centre, radius, particles, porosity and the six stress components.
+[[nodiscard]] nlohmann::json profile_json(const dem::lab::StressProfile& p, const char* line);
 
 /// Fixed-point formatting with `digits` decimals.
 [[nodiscard]] std::string fixed(double v, int digits);

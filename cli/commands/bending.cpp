@@ -66,6 +66,14 @@ int run_bending_command(BendingRun run) {
                      {"wall_seconds", total_s},
                      {"threads", r.threads},
                      {"seed", run.seed}};
+    if (!r.profile.spheres.empty()) {
+      j["profile"] = profile_json(r.profile, "vertical line through midspan (mid-depth), bottom (tension) to top");
+      // seed 004: compressive vs tensile fibre stress at failure, read by the outermost spheres.
+      const double bottom = r.profile.stress.front().stress_pa(0, 0), top = r.profile.stress.back().stress_pa(0, 0);
+      j["bottom_sphere_sxx_mpa"] = bottom / 1e6;
+      j["top_sphere_sxx_mpa"] = top / 1e6;
+      j["compression_to_tension_ratio"] = bottom != 0.0 ? -top / bottom : 0.0;
+    }
     if (!run.h5.empty()) j["h5"] = run.h5;
     print_json(j);
     return 0;
@@ -91,6 +99,9 @@ int run_bending_command(BendingRun run) {
                                                         (r.force_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
             {"steps (genesis / test)", std::to_string(packing.steps) + " / " + std::to_string(r.steps)},
             {"wall time [s] (threads)", fixed(total_s, 2) + " (" + std::to_string(r.threads) + ")"}};
+  for (std::size_t k = 0; k < r.profile.spheres.size(); ++k)
+    t.rows.push_back({"sphere z = " + fixed(r.profile.spheres[k].centre_m.z * 1e3, 1) + " mm at midspan: sxx [MPa]",
+                      fixed(r.profile.stress[k].stress_pa(0, 0) / 1e6, 3)});
   std::cout << t.render();
   if (!run.h5.empty()) std::cout << "results: " << run.h5 << '\n';
   return 0;

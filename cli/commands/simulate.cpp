@@ -69,28 +69,6 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
 };
 
-// Measurement-sphere profile as JSON (MPa, mm), tension positive.
-nlohmann::json profile_json(const dem::lab::StressProfile& p, const char* line) {
-  nlohmann::json spheres = nlohmann::json::array();
-  for (std::size_t k = 0; k < p.spheres.size(); ++k) {
-    const auto& sp = p.spheres[k];
-    const auto& st = p.stress[k].stress_pa;
-    spheres.push_back({{"x_mm", sp.centre_m.x * 1e3},
-                       {"y_mm", sp.centre_m.y * 1e3},
-                       {"z_mm", sp.centre_m.z * 1e3},
-                       {"radius_mm", sp.radius_m * 1e3},
-                       {"particles", p.stress[k].particles},
-                       {"porosity", p.stress[k].porosity},
-                       {"sxx_mpa", st(0, 0) / 1e6},
-                       {"syy_mpa", st(1, 1) / 1e6},
-                       {"szz_mpa", st(2, 2) / 1e6},
-                       {"sxy_mpa", st(0, 1) / 1e6},
-                       {"syz_mpa", st(1, 2) / 1e6},
-                       {"szx_mpa", st(2, 0) / 1e6}});
-  }
-  return {{"line", line}, {"load_kn", p.load_n / 1e3}, {"step", p.step}, {"spheres", spheres}};
-}
-
 // The genesis and timing fields every test's JSON carries.
 void add_common_json(nlohmann::json& j, const dem::SimulationConfig& cfg, const dem::Packing& packing, double test_s,
                      int threads, const SimulateFlags& f) {
@@ -372,6 +350,7 @@ int run_simulate(const SimulateFlags& f) {
                    f.command_line, f.json, [&](const std::string& line) { progress.line(line); }};
     run.options.bond_seed = cfg.seed;
     run.options.threads = f.threads;
+    run.options.measure_spheres = f.measure_spheres;
     return run_bending_command(run);
   }
   if (f.test == "brazilian") return report_brazilian(f, cfg, mix, packing, progress);

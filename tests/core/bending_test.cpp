@@ -70,6 +70,7 @@ class Bending : public ::testing::Test {
 
   static dem::lab::BendingResult bend(const dem::MaterialParams& m, bool keep_state = false, int threads = 1) {
     dem::lab::BendingOptions b;
+    b.measure_spheres = 5;  // reads only: the run is the same with or without them
     b.layout = dem::lab::BendingLayout::ThreePoint;
     b.fibre_strain_rate_per_s = kFibreRate;
     b.threads = threads;
@@ -144,6 +145,26 @@ void flexural_strength_failure_location_and_balance(const dem::lab::BendingResul
   EXPECT_LT(r.force_imbalance_at_peak, 0.1);
 }
 
+// Measurement spheres at midspan (bottom to top) at the peak: tension below, compression above, a
+// small stress near mid-height, and the moment they carry, b * sum(sigma_xx z dz) about mid-height,
+// close to the statics' M = F L / 4 of the 3-point beam.
+void midspan_spheres_show_the_bending_profile(const dem::lab::BendingResult& r) {
+  ASSERT_EQ(r.profile.stress.size(), 5u);
+  const auto& st = r.profile.stress;
+  const double bottom = st.front().stress_pa(0, 0), top = st.back().stress_pa(0, 0), middle = st[2].stress_pa(0, 0);
+  const double zc = r.profile.spheres[2].centre_m.z, dz = r.height_m / 5.0;
+  double moment = 0.0;
+  for (std::size_t k = 0; k < st.size(); ++k) moment -= r.width_m * st[k].stress_pa(0, 0) * (r.profile.spheres[k].centre_m.z - zc) * dz;
+  const double statics = r.profile.load_n * r.span_m / 4.0;
+  std::printf("[ measured ] midspan sxx bottom %.3f, middle %.3f, top %.3f MPa (beam theory +-%.3f at the fibres); "
+              "moment from the spheres %.2f N m vs F L / 4 = %.2f N m\n",
+              bottom / 1e6, middle / 1e6, top / 1e6, r.flexural_strength_pa / 1e6, moment, statics);
+  EXPECT_GT(bottom, 0.0);
+  EXPECT_LT(top, 0.0);
+  EXPECT_LT(std::fabs(middle), 0.5 * std::max(bottom, -top));
+  EXPECT_NEAR(moment / statics, 1.0, 0.4);
+}
+
 // The HDF5 record (schema demcal/bending/1, README) holds what the run returned.
 void hdf5_record_holds_the_summary_and_the_curve(const dem::lab::BendingResult* base_, const dem::Packing* beam_,
                                                  double density_) {
@@ -162,6 +183,8 @@ void hdf5_record_holds_the_summary_and_the_curve(const dem::lab::BendingResult* 
     EXPECT_EQ(dem::h5::read_vector(curve.id(), "force_n").size(), base_->curve.size());
     dem::h5::Handle parts = dem::h5::open_group(f.id(), "particles");
     EXPECT_EQ(dem::h5::read_vector(parts.id(), "radius_m").size(), base_->particles);
+    dem::h5::Handle prof = dem::h5::open_group(f.id(), "profile");
+    EXPECT_EQ(dem::h5::read_vector(prof.id(), "radius_m").size(), base_->profile.spheres.size());
   }
   std::filesystem::remove(path);
 }
@@ -183,6 +206,10 @@ TEST_F(Bending, ThreePointBeamAgainstBeamTheoryBondStrengthAndItsRecord) {
   {
     SCOPED_TRACE("HDF5 record");
     hdf5_record_holds_the_summary_and_the_curve(base_, beam_, density_);
+  }
+  {
+    SCOPED_TRACE("measurement spheres at midspan");
+    midspan_spheres_show_the_bending_profile(*base_);
   }
   {
     SCOPED_TRACE("1 and 2 threads give the bit-identical run");

@@ -3,6 +3,7 @@
 
 #include "dem/io/h5.hpp"
 #include "dem/io/record_h5.hpp"
+#include "dem/io/tension_tests_h5.hpp"
 
 namespace dem::io {
 
@@ -78,6 +79,7 @@ void write_bending_h5(const std::filesystem::path& path, const BendingRecord& re
     h5::write_vector(cur.id(), "broken_tension", bt, "1");
     h5::write_vector(cur.id(), "broken_shear", bs, "1");
 
+    write_profile_group(f.id(), r.profile);  // nothing without measurement spheres
     write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
                            r.bond_status);
   }

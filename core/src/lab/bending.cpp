@@ -110,6 +110,7 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
   if (!(opt.stop_fraction > 0.0 && opt.stop_fraction < 1.0)) throw InputError("bending: stop_fraction outside (0, 1)");
   if (!(opt.max_fibre_strain > 0.0)) throw InputError("bending: max_fibre_strain must be > 0");
   if (!(opt.span_m >= 0.0)) throw InputError("bending: span_m must be >= 0 (0 = 3 x height)");
+  if (opt.measure_spheres < 0) throw InputError("bending: measure_spheres must be >= 0");
   const auto t0 = std::chrono::steady_clock::now();
   BendingResult res;
   res.layout = opt.layout;
@@ -178,6 +179,12 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
   double peak = 0.0, imbalance = 0.0;
   std::uint64_t low_steps = 0;  // consecutive steps below the stop fraction
   std::size_t peak_index = 0;
+  PeakProfileTracker tracker;
+  if (opt.measure_spheres > 0) {
+    const double yc = 0.5 * (lo.y + hi.y), h2 = 0.5 * res.height_m;
+    tracker = PeakProfileTracker(spheres_along({xc, yc, zc - h2}, {xc, yc, zc + h2}, opt.measure_spheres,
+                                               0.5 * std::min(res.width_m, res.height_m)));
+  }
   auto point = [&](std::uint64_t k, double load, double support) {
     BendingPoint c;
     c.deflection_m = net_sag() - sag0;
@@ -213,6 +220,7 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
     const bool sample = k % opt.sample_every_steps == 0 || k == 1;
     if (sample) {
       res.curve.push_back(point(k, load, support));
+      if (carried) tracker.sample(s, load);
       if (carried && load >= peak) {
         peak_index = res.curve.size() - 1;
         imbalance = std::fabs(load - support) / std::max(1e-300, 0.5 * (load + support));
@@ -274,6 +282,7 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
   res.broken_tension = s.bonds.count(BondStatus::BrokenTension);
   res.broken_shear = s.bonds.count(BondStatus::BrokenShear);
   res.breaks = s.bonds.events;
+  res.profile = tracker.at_peak();
   if (opt.keep_final_state) {
     res.final_position_m = s.particles.position_m;
     res.final_velocity_mps = s.particles.velocity_mps;

@@ -17,6 +17,7 @@
 
 #include "dem/bonds.hpp"
 #include "dem/genesis.hpp"
+#include "dem/lab/measurement.hpp"
 #include "dem/material.hpp"
 #include "dem/vec3.hpp"
 
@@ -57,6 +58,10 @@ struct BendingOptions {
   std::uint64_t bond_seed = 1;
   int threads = 0;
   bool keep_final_state = true;
+  /// Measurement spheres on the vertical line through midspan (mid-depth), bottom to top, read at the
+  /// sample with the largest load (0 = none): sigma_xx from the tensile to the compressive fibre
+  /// (seed 004 Fig. 13 reads the same profile with measurement circles).
+  int measure_spheres = 0;
   std::function<void(const BendingProgress&)> progress;  ///< called about every 500 steps
 };
 
@@ -96,6 +101,8 @@ struct BendingResult {
   int threads = 1;
   std::vector<BendingPoint> curve;
   std::vector<BreakEvent> breaks;
+  /// Measurement-sphere stresses at midspan at the peak (empty without measure_spheres), bottom first.
+  StressProfile profile;
   std::vector<Vec3> final_position_m, final_velocity_mps;
   std::vector<double> radius_m;
   std::vector<std::array<std::uint32_t, 2>> bond_ends;
