@@ -72,28 +72,14 @@ double residual_of(const EvaluationRecord& r, double target_pa) {
 // ---------------------------------------------------------------------------------------------
 
 std::vector<UcsTask> EvaluationSpec::tasks(double sigma_pb_pa) const {
-  std::vector<UcsTask> out;
-  const dem::MaterialParams trial = dem::with_bond_strength(material, sigma_pb_pa);
-  for (std::size_t k = 0; k < seeds; ++k) {
-    UcsTask t;
-    t.mix = mix.name;
-    t.fractions = mix.fractions;
-    t.density_kg_m3 = mix.density_kg_m3;
-    t.genesis = genesis;
-    t.genesis.seed = first_seed + k;
-    t.genesis.threads = 1;
-    t.genesis.progress = nullptr;
-    t.material = trial;
-    t.uniaxial = uniaxial;
-    t.uniaxial.bond_seed = first_seed + k;
-    t.uniaxial.threads = 1;
-    t.uniaxial.progress = nullptr;
-    t.cache_dir = cache_dir;
-    t.backend = backend;
-    t.standin = standin;
-    out.push_back(std::move(t));
-  }
-  return out;
+  UcsTask t = task_for_mix(mix);
+  t.genesis = genesis;
+  t.material = dem::with_bond_strength(material, sigma_pb_pa);
+  t.uniaxial = uniaxial;
+  t.cache_dir = cache_dir;
+  t.backend = backend;
+  t.standin = standin;
+  return seeded_tasks(t, first_seed, seeds);
 }
 
 std::vector<std::string> EvaluationSpec::validate() const {

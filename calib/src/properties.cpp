@@ -169,33 +169,20 @@ dem::GenesisOptions PropertySpec::disc_genesis() const {
 }
 
 std::vector<UcsTask> PropertySpec::tasks(const dem::MaterialParams& trial, bool with_tensile) const {
-  std::vector<UcsTask> out;
-  const dem::GenesisOptions disc = disc_genesis();
-  for (int pass = 0; pass < (with_tensile ? 2 : 1); ++pass) {
-    for (std::size_t k = 0; k < seeds; ++k) {
-      UcsTask t;
-      t.mix = mix.name;
-      t.fractions = mix.fractions;
-      t.density_kg_m3 = mix.density_kg_m3;
-      t.test = pass == 0 ? LabTest::Uniaxial : tensile_test;
-      t.genesis = t.test == LabTest::Brazilian ? disc : genesis;
-      t.genesis.seed = first_seed + k;
-      t.genesis.threads = 1;
-      t.genesis.progress = nullptr;
-      t.material = trial;
-      t.uniaxial = uniaxial;
-      t.brazilian = brazilian;
-      t.tension = tension;
-      t.uniaxial.bond_seed = t.brazilian.bond_seed = t.tension.bond_seed = first_seed + k;
-      t.uniaxial.threads = t.brazilian.threads = t.tension.threads = 1;
-      t.uniaxial.progress = nullptr;
-      t.brazilian.progress = nullptr;
-      t.tension.progress = nullptr;
-      t.cache_dir = cache_dir;
-      t.backend = backend;
-      t.standin = standin;
-      out.push_back(std::move(t));
-    }
+  UcsTask t = task_for_mix(mix);
+  t.genesis = genesis;
+  t.material = trial;
+  t.uniaxial = uniaxial;
+  t.brazilian = brazilian;
+  t.tension = tension;
+  t.cache_dir = cache_dir;
+  t.backend = backend;
+  t.standin = standin;
+  std::vector<UcsTask> out = seeded_tasks(t, first_seed, seeds);
+  if (with_tensile) {
+    t.test = tensile_test;
+    if (tensile_test == LabTest::Brazilian) t.genesis = disc_genesis();
+    for (UcsTask& x : seeded_tasks(t, first_seed, seeds)) out.push_back(std::move(x));
   }
   return out;
 }
@@ -239,17 +226,7 @@ std::vector<std::string> PropertyCalibrationOptions::validate() const {
   return e;
 }
 
-double PropertyEvaluation::value(MacroProperty p) const {
-  switch (p) {
-    case MacroProperty::YoungModulus: return young_modulus_pa;
-    case MacroProperty::PoissonRatio: return poisson_ratio;
-    case MacroProperty::CompressiveStrength: return ucs_pa;
-    case MacroProperty::TensileStrength: return tensile_pa;
-  }
-  return nan();
-}
-
-double PropertyCalibrationResult::value(MacroProperty p) const {
+double MacroValues::value(MacroProperty p) const {
   switch (p) {
     case MacroProperty::YoungModulus: return young_modulus_pa;
     case MacroProperty::PoissonRatio: return poisson_ratio;
@@ -586,11 +563,7 @@ PropertyCalibrationResult calibrate_properties(const PropertyCalibrationOptions&
     res.stages.push_back(run.solve());
     res.material = res.evaluations[res.stages.back().best_evaluation].material;
   }
-  const PropertyEvaluation& last = res.evaluations[res.stages.back().best_evaluation];
-  res.young_modulus_pa = last.young_modulus_pa;
-  res.poisson_ratio = last.poisson_ratio;
-  res.ucs_pa = last.ucs_pa;
-  res.tensile_pa = last.tensile_pa;
+  static_cast<MacroValues&>(res) = res.evaluations[res.stages.back().best_evaluation];
   res.converged = std::all_of(res.stages.begin(), res.stages.end(), [](const StageResult& r) { return r.converged; });
   for (MacroProperty p : {MacroProperty::YoungModulus, MacroProperty::PoissonRatio, MacroProperty::CompressiveStrength,
                           MacroProperty::TensileStrength}) {

@@ -505,6 +505,31 @@ StandInLaw standin_for_mix(const dem::Mix& mix, double fallback_pb_pa) {
   return s;
 }
 
+UcsTask task_for_mix(const dem::Mix& mix) {
+  UcsTask t;
+  t.mix = mix.name;
+  t.fractions = mix.fractions;
+  t.density_kg_m3 = mix.density_kg_m3;
+  return t;
+}
+
+std::vector<UcsTask> seeded_tasks(const UcsTask& prototype, std::uint64_t first_seed, std::size_t count) {
+  std::vector<UcsTask> out;
+  out.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    UcsTask t = prototype;
+    t.genesis.seed = first_seed + k;
+    t.uniaxial.bond_seed = t.brazilian.bond_seed = t.tension.bond_seed = first_seed + k;
+    t.genesis.threads = t.uniaxial.threads = t.brazilian.threads = t.tension.threads = 1;
+    t.genesis.progress = nullptr;
+    t.uniaxial.progress = nullptr;
+    t.brazilian.progress = nullptr;
+    t.tension.progress = nullptr;
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
 std::string task_packing_key(const UcsTask& t) {
   const std::string key = dem::packing_key(t.fractions, t.genesis);
   if (t.backend == Backend::Dem) return key;

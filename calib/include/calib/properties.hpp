@@ -124,20 +124,24 @@ struct PropertySpec {
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
+/// The four macro-properties (NaN: not measured).
+struct MacroValues {
+  double young_modulus_pa = 0.0, poisson_ratio = 0.0, ucs_pa = 0.0, tensile_pa = 0.0;
+  [[nodiscard]] double value(MacroProperty p) const;
+};
+
 /// One evaluation: the stage's micro-parameters and the mean macro-properties over the K runs.
-struct PropertyEvaluation {
+struct PropertyEvaluation : MacroValues {
   std::size_t stage = 0;               ///< index into PropertyCalibrationResult::stages
   std::size_t index = 0;               ///< 1-based within the stage
   std::string step;                    ///< "start" | "prior Newton" | "Broyden" | "cobyla"
   std::vector<double> parameters;      ///< the stage's parameters, SI
   dem::MaterialParams material;
-  double young_modulus_pa = 0.0, poisson_ratio = 0.0, ucs_pa = 0.0, tensile_pa = 0.0;  ///< NaN: not measured
   std::vector<double> rel_errors;      ///< per stage property: simulated / target - 1 (NaN: no usable run)
   std::size_t runs = 0, ok_runs = 0;
   double wall_seconds = 0.0;
   std::string messages;                ///< failed runs, "ucs seed 2: ..." joined with "; "
   bool within_tolerance = false;       ///< every stage property within its tolerance
-  [[nodiscard]] double value(MacroProperty p) const;
 };
 
 struct StageResult {
@@ -166,20 +170,18 @@ struct PropertyCalibrationOptions {
   [[nodiscard]] std::vector<std::string> validate() const;
 };
 
-struct PropertyCalibrationResult {
+/// MacroValues: the properties at `material` (the last stage's best evaluation; NaN where its tests
+/// did not measure them).
+struct PropertyCalibrationResult : MacroValues {
   std::string mix;
   PropertyTargets targets;
   dem::MaterialParams start_material, material;  ///< material: the calibrated micro-parameters
   std::vector<StageResult> stages;
   std::vector<PropertyEvaluation> evaluations;   ///< all stages, in order
-  /// The properties at `material` (the last stage's best evaluation; NaN where its tests did not
-  /// measure them) and each target's error there.
-  double young_modulus_pa = 0.0, poisson_ratio = 0.0, ucs_pa = 0.0, tensile_pa = 0.0;
   bool converged = false;              ///< every stage converged and every target within tolerance at `material`
   std::size_t total_evaluations = 0, total_runs = 0, failed_runs = 0;
   double wall_seconds = 0.0;
-  [[nodiscard]] double value(MacroProperty p) const;
-  [[nodiscard]] double rel_error(MacroProperty p) const;  ///< NaN if not a target or not measured
+  [[nodiscard]] double rel_error(MacroProperty p) const;  ///< each target's error at `material`; NaN if not a target or not measured
 };
 
 /// Runs the stages. InputError for invalid options; failed DEM runs are data.

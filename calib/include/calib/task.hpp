@@ -102,6 +102,14 @@ struct UcsTask {
   StandInLaw standin;                         ///< used when backend == StandIn
 };
 
+/// A task of `mix` (name, grading, bulk density), everything else at its default: the prototype of a batch.
+[[nodiscard]] UcsTask task_for_mix(const dem::Mix& mix);
+
+/// The `count` tasks of one batch from a prototype: task k runs packing seed = bond seed =
+/// first_seed + k (for every lab test's options), with one DEM thread and no progress callbacks
+/// (the executor sets the threads).
+[[nodiscard]] std::vector<UcsTask> seeded_tasks(const UcsTask& prototype, std::uint64_t first_seed, std::size_t count);
+
 /// What one run produced. A failure (diverged run, failed genesis, unreadable cache) is data:
 /// ok = false and a message, never an exception (STYLE §7).
 struct UcsOutcome {

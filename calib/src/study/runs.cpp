@@ -29,26 +29,13 @@ MeanSdev mean_sdev(const std::vector<double>& v) {
 }  // namespace
 
 std::vector<UcsTask> StudyBase::tasks(const dem::MaterialParams& m, const dem::GenesisOptions& g) const {
-  std::vector<UcsTask> out;
-  for (std::size_t k = 0; k < seeds; ++k) {
-    UcsTask t;
-    t.mix = mix.name;
-    t.fractions = mix.fractions;
-    t.density_kg_m3 = mix.density_kg_m3;
-    t.genesis = g;
-    t.genesis.seed = first_seed + k;
-    t.genesis.threads = 1;
-    t.genesis.progress = nullptr;
-    t.material = m;
-    t.uniaxial = uniaxial;
-    t.uniaxial.bond_seed = first_seed + k;
-    t.uniaxial.threads = 1;
-    t.uniaxial.progress = nullptr;
-    t.cache_dir = cache_dir;
-    t.backend = Backend::Dem;
-    out.push_back(std::move(t));
-  }
-  return out;
+  UcsTask t = task_for_mix(mix);
+  t.genesis = g;
+  t.material = m;
+  t.uniaxial = uniaxial;
+  t.cache_dir = cache_dir;
+  t.backend = Backend::Dem;
+  return seeded_tasks(t, first_seed, seeds);
 }
 
 std::vector<std::string> StudyBase::validate() const {
