@@ -188,14 +188,8 @@ std::vector<UcsTask> PropertySpec::tasks(const dem::MaterialParams& trial, bool 
 }
 
 std::vector<std::string> PropertySpec::validate() const {
-  std::vector<std::string> e;
-  if (mix.fractions.empty()) e.push_back("mix '" + mix.name + "' has no grading");
-  if (!(std::isfinite(mix.density_kg_m3) && mix.density_kg_m3 > 0.0))
-    e.push_back("mix density = " + num(mix.density_kg_m3) + " kg/m^3 must be > 0");
-  if (seeds < 1 || seeds > 1000) e.push_back("seeds = " + std::to_string(seeds) + " outside [1, 1000]");
-  for (auto& m : material.validate()) e.push_back("material: " + m);
+  std::vector<std::string> e = batch_problems(mix, seeds, material, genesis);
   for (auto& m : genesis.geometry.validate()) e.push_back("specimen: " + m);
-  if (genesis.target_particles && !(*genesis.target_particles >= 2.0)) e.push_back("target particles must be >= 2");
   if (tensile_test == LabTest::Uniaxial) e.push_back("tensile test must be brazilian or tension");
   if (tensile_test == LabTest::DirectTension && genesis.geometry.shape == dem::Shape::HollowBlock)
     e.push_back("the direct-tension test needs a cube, prism or cylinder specimen, not a hollow block");

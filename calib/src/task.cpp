@@ -505,6 +505,19 @@ StandInLaw standin_for_mix(const dem::Mix& mix, double fallback_pb_pa) {
   return s;
 }
 
+std::vector<std::string> batch_problems(const dem::Mix& mix, std::size_t seeds, const dem::MaterialParams& material,
+                                        const dem::GenesisOptions& genesis) {
+  std::vector<std::string> e;
+  if (mix.fractions.empty()) e.push_back("mix '" + mix.name + "' has no grading");
+  if (!(std::isfinite(mix.density_kg_m3) && mix.density_kg_m3 > 0.0))
+    e.push_back("mix density = " + std::to_string(mix.density_kg_m3) + " kg/m^3 must be > 0");
+  if (seeds < 1 || seeds > 1000) e.push_back("seeds = " + std::to_string(seeds) + " outside [1, 1000]");
+  for (auto& m : material.validate()) e.push_back("material: " + m);
+  if (!(genesis.geometry.width_m > 0.0 && genesis.geometry.height_m > 0.0)) e.push_back("specimen size must be > 0");
+  if (genesis.target_particles && !(*genesis.target_particles >= 2.0)) e.push_back("target particles must be >= 2");
+  return e;
+}
+
 UcsTask task_for_mix(const dem::Mix& mix) {
   UcsTask t;
   t.mix = mix.name;

@@ -110,6 +110,12 @@ struct UcsTask {
 /// (the executor sets the threads).
 [[nodiscard]] std::vector<UcsTask> seeded_tasks(const UcsTask& prototype, std::uint64_t first_seed, std::size_t count);
 
+/// What every batch of a mix needs, each problem naming its field: a grading, a bulk density > 0,
+/// 1-1000 seeds, a valid material, a specimen of positive size and >= 2 target particles.
+[[nodiscard]] std::vector<std::string> batch_problems(const dem::Mix& mix, std::size_t seeds,
+                                                      const dem::MaterialParams& material,
+                                                      const dem::GenesisOptions& genesis);
+
 /// What one run produced. A failure (diverged run, failed genesis, unreadable cache) is data:
 /// ok = false and a message, never an exception (STYLE §7).
 struct UcsOutcome {

@@ -38,16 +38,7 @@ std::vector<UcsTask> StudyBase::tasks(const dem::MaterialParams& m, const dem::G
   return seeded_tasks(t, first_seed, seeds);
 }
 
-std::vector<std::string> StudyBase::validate() const {
-  std::vector<std::string> e;
-  if (mix.fractions.empty()) e.push_back("mix '" + mix.name + "' has no grading");
-  if (!(std::isfinite(mix.density_kg_m3) && mix.density_kg_m3 > 0.0)) e.push_back("mix density must be > 0");
-  if (seeds < 1 || seeds > 1000) e.push_back("seeds = " + std::to_string(seeds) + " outside [1, 1000]");
-  for (auto& m : material.validate()) e.push_back("material: " + m);
-  if (!(genesis.geometry.width_m > 0.0 && genesis.geometry.height_m > 0.0)) e.push_back("specimen size must be > 0");
-  if (genesis.target_particles && !(*genesis.target_particles >= 2.0)) e.push_back("target particles must be >= 2");
-  return e;
-}
+std::vector<std::string> StudyBase::validate() const { return batch_problems(mix, seeds, material, genesis); }
 
 PointStats summarize(const std::vector<UcsOutcome>& runs, std::uint64_t first_seed) {
   PointStats s;
