@@ -29,6 +29,11 @@ find_package(PNG REQUIRED)
 
 add_library(demcal_warnings INTERFACE)
 target_compile_options(demcal_warnings INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)
+# The sanitizer job (scripts/ci_sanitize.sh) builds with warnings as errors for the project's own targets.
+option(DEMCAL_WERROR "Treat warnings as errors in demcal's own targets" OFF)
+if(DEMCAL_WERROR)
+  target_compile_options(demcal_warnings INTERFACE -Werror)
+endif()
 
 # Git revision stored as an attribute in every HDF5 result.
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 /// demcal: a thin shell over the libraries. Exit codes: 0 ok, 1 internal error, 2 bad input,
-/// 3 numerical failure of a run.
+/// 3 numerical failure of a run (docs/bad_inputs.md). Out of memory, a full disk or a thread that
+/// cannot start is exit 1 with what was exhausted.
 #include <iostream>
+#include <new>
+#include <system_error>
 
 #include "commands.hpp"
 #include "dem/error.hpp"
@@ -29,6 +32,16 @@ int main(int argc, char** argv) {
   } catch (const dem::RunError& e) {
     std::cerr << "run failed: " << e.what() << '\n';
     return 3;
+  } catch (const dem::ResourceError& e) {
+    std::cerr << "resource error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "resource error: out of memory (a smaller --target-particles/--resolution or fewer --threads "
+                 "needs less; docs/bad_inputs.md)\n";
+    return 1;
+  } catch (const std::system_error& e) {
+    std::cerr << "resource error: " << e.what() << " (" << e.code().message() << ")\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << '\n';
     return 1;

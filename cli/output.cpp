@@ -21,7 +21,7 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
     std::ofstream f(out.tmp(), std::ios::binary);
     if (!f) throw dem::InputError(path.string() + ": cannot write");
     f << text;
-    if (!f) throw dem::InputError(path.string() + ": write failed");
+    if (!f) throw dem::ResourceError(path.string() + ": write failed (disk full?)");
   }
   out.commit();
 }

@@ -1,6 +1,9 @@
 # dem::util — errors, CSV, mix tables (no physics, no HDF5): used by every library.
 add_library(demcal_util
   src/error.cpp
+  src/validate.cpp
+  src/resources.cpp
+  src/file_lock.cpp
   src/csv.cpp
   src/mix.cpp
 )

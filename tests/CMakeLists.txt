@@ -1,4 +1,9 @@
 include(GoogleTest)
+# Tests that run in seconds (no DEM run beyond a few hundred particles): labelled "fast", the set
+# scripts/ci_sanitize.sh runs under AddressSanitizer/UBSan (keep the two lists in step).
+set(DEMCAL_FAST_TESTS core/csv core/h5 core/validation core/two_sphere core/plot core/measurement estimator/model
+    estimator/fit estimator/diagnostics estimator/dataset estimator/distributions estimator/descriptors estimator/cli
+    calib/search calib/calibrate calib/executor calib/cli cli/bad_inputs_cli)
 # dem_test(<folder>/<name> LIBS...) builds tests/<folder>/<name>_test.cpp and registers its cases.
 function(dem_test path)
   string(REPLACE "/" "_" name "${path}")
@@ -8,7 +13,11 @@ function(dem_test path)
   target_compile_definitions(${name}_test PRIVATE DEMCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                   DEMCAL_BINARY="$<TARGET_FILE:demcal>")
   add_dependencies(${name}_test demcal)
-  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
+  if(path IN_LIST DEMCAL_FAST_TESTS)
+    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)
+  else()
+    gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 dem_test(core/csv dem::util)
@@ -43,9 +52,19 @@ dem_test(core/bending dem::io)
 dem_test(cli/simulate_cli dem::io nlohmann_json::nlohmann_json)
 dem_test(cli/lab_cli dem::io nlohmann_json::nlohmann_json)
 dem_test(cli/study_cli dem::io nlohmann_json::nlohmann_json)
+dem_test(core/validation dem::io)
+dem_test(calib/executor dem::calib)
+dem_test(cli/bad_inputs_cli dem::io nlohmann_json::nlohmann_json)
 
 if(DEMCAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_step bench/step_bench.cpp)
   target_link_libraries(bench_step PRIVATE dem::core benchmark::benchmark demcal_warnings)
 endif()
+
+# Deterministic mutation fuzzing of the readers over the seed corpus (tests/fuzz/readers_fuzz.cpp);
+# bounded: a fixed number of mutations per seed and at most 45 s.
+add_executable(fuzz_readers fuzz/readers_fuzz.cpp)
+target_link_libraries(fuzz_readers PRIVATE dem::calib dem::estimator demcal_warnings)
+add_test(NAME fuzz.readers COMMAND fuzz_readers ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus --iterations 150 --seconds 45)
+set_tests_properties(fuzz.readers PROPERTIES LABELS fast TIMEOUT 120)

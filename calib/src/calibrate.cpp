@@ -7,15 +7,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <sstream>
 
-#include <signal.h>
 
-#include <cerrno>
 
 #include <nlohmann/json.hpp>
 
 #include "calib/history.hpp"
+#include "dem/file_lock.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/random.hpp"
@@ -47,19 +47,6 @@ std::string_view to_string(StartKind k) {
     case StartKind::Value: return "value";
   }
   return "?";
-}
-
-// Temporaries that h5::AtomicPath names ".<file>.tmp-<pid>-<n>" and that a killed process (kill -9,
-// Ctrl-C) left behind in `dir`: removed when that process no longer exists.
-void remove_stale_temporaries(const std::filesystem::path& dir) {
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir.empty() ? "." : dir, ec)) {
-    const std::string name = e.path().filename().string();
-    const auto at = name.rfind(".tmp-");
-    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
-    const long pid = std::strtol(name.c_str() + at + 5, nullptr, 10);
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(e.path(), ec);
-  }
 }
 
 // ln(simulated / target) of a record (NaN when no run succeeded).
@@ -238,10 +225,13 @@ CalibrationResult calibrate(const CalibrationOptions& o, Executor& executor) {
   history.target_pa = o.target_pa;
   history.tolerance = o.tolerance;
   history.seeds = o.spec.seeds;
+  std::optional<dem::FileLock> history_lock;  // one calibration per history file at a time
   if (!o.history.empty()) {
-    { const dem::h5::AtomicPath probe(o.history); }  // folder exists and is writable, before any run
-    remove_stale_temporaries(o.history.parent_path());
-    if (!o.spec.cache_dir.empty()) remove_stale_temporaries(o.spec.cache_dir);
+    // The folder exists and is writable, before any run (AtomicPath also removes the temporaries
+    // that killed writers left there).
+    { const dem::h5::AtomicPath probe(o.history); }
+    if (!o.spec.cache_dir.empty()) dem::h5::remove_stale_temporaries(o.spec.cache_dir);
+    history_lock.emplace(o.history, "calibration history");
     std::error_code ec;
     if (std::filesystem::exists(o.history, ec)) {
       History old = load_history(o.history);

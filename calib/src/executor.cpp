@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include "dem/error.hpp"
@@ -18,6 +20,7 @@ struct Batch {
   const TaskDone* on_done = nullptr;
   std::size_t remaining = 0;
   std::condition_variable finished;
+  std::exception_ptr error;  // the first task or callback exception, rethrown by run()
 };
 
 struct LocalExecutor::Impl {
@@ -28,6 +31,8 @@ struct LocalExecutor::Impl {
   std::mutex callback_mutex;                         // serialises on_done calls
   bool stopping = false;
   std::vector<std::thread> workers;
+
+  void stop_and_join();
 
   void work() {
     for (;;) {
@@ -40,17 +45,22 @@ struct LocalExecutor::Impl {
         queue.pop_front();
       }
       Batch& b = *job.first;
-      UcsOutcome outcome = run_ucs_task((*b.tasks)[job.second], threads_per_run);
-      if (b.on_done && *b.on_done) {
-        std::lock_guard cb(callback_mutex);
-        try {
+      UcsOutcome outcome;
+      std::exception_ptr error;
+      // A task that fails numerically returns ok = false; anything it throws (bad input, a bug, no
+      // memory), and anything the callback throws, is kept and rethrown by run() for the caller.
+      try {
+        outcome = run_ucs_task((*b.tasks)[job.second], threads_per_run);
+        if (b.on_done && *b.on_done) {
+          std::lock_guard cb(callback_mutex);
           (*b.on_done)(job.second, outcome);
-        } catch (...) {
-          // A progress callback must not take a worker down; the outcome is still delivered.
         }
+      } catch (...) {
+        error = std::current_exception();
       }
       std::lock_guard lock(mutex);
       b.outcomes[job.second] = std::move(outcome);
+      if (error && !b.error) b.error = error;
       if (--b.remaining == 0) b.finished.notify_all();
     }
   }
@@ -61,17 +71,31 @@ LocalExecutor::LocalExecutor(int workers, int threads_per_run) : impl_(std::make
   if (threads_per_run < 1) throw dem::InputError("executor: threads per run must be >= 1");
   if (workers == 0) workers = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   impl_->threads_per_run = threads_per_run;
-  for (int i = 0; i < workers; ++i) impl_->workers.emplace_back([this] { impl_->work(); });
+  impl_->workers.reserve(static_cast<std::size_t>(workers));
+  for (int i = 0; i < workers; ++i) {
+    try {
+      impl_->workers.emplace_back([this] { impl_->work(); });
+    } catch (const std::exception& e) {  // std::system_error (EAGAIN) or std::bad_alloc
+      // No thread (memory or process limits): join the ones started, then say what ran out. A
+      // joinable std::thread destroyed here would call std::terminate.
+      impl_->stop_and_join();
+      throw dem::ResourceError("executor: could not start worker thread " + std::to_string(i + 1) + " of " +
+                               std::to_string(workers) + " (" + e.what() + "); use fewer --threads");
+    }
+  }
 }
 
-LocalExecutor::~LocalExecutor() {
+void LocalExecutor::Impl::stop_and_join() {
   {
-    std::lock_guard lock(impl_->mutex);
-    impl_->stopping = true;
+    std::lock_guard lock(mutex);
+    stopping = true;
   }
-  impl_->work_ready.notify_all();
-  for (auto& w : impl_->workers) w.join();
+  work_ready.notify_all();
+  for (auto& w : workers)
+    if (w.joinable()) w.join();
 }
+
+LocalExecutor::~LocalExecutor() { impl_->stop_and_join(); }
 
 int LocalExecutor::concurrency() const { return static_cast<int>(impl_->workers.size()); }
 
@@ -86,6 +110,7 @@ std::vector<UcsOutcome> LocalExecutor::run(const std::vector<UcsTask>& batch, co
   for (std::size_t i = 0; i < batch.size(); ++i) impl_->queue.emplace_back(&b, i);
   impl_->work_ready.notify_all();
   b.finished.wait(lock, [&] { return b.remaining == 0; });
+  if (b.error) std::rethrow_exception(b.error);
   return std::move(b.outcomes);
 }
 

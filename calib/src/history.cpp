@@ -69,6 +69,7 @@ void save_history(const std::filesystem::path& path, const History& h) {
     h5::write_vector(e, "run_ok", std::span<const std::int64_t>(ok), "");
     h5::write_vector(e, "packing_from_cache", std::span<const std::int64_t>(cached), "");
     h5::write_strings(e, "messages", messages);
+    h5::flush_file(f, out.tmp());
   }
   out.commit();
 }

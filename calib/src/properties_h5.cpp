@@ -112,6 +112,7 @@ void write_properties_h5(const std::filesystem::path& path, const PropertyCalibr
     h5::write_vector(ev.id(), "ok_runs", ok_runs, "");
     h5::write_vector(ev.id(), "within_tolerance", within, "");
     h5::write_vector(ev.id(), "wall_seconds", wall, "s");
+    h5::flush_file(f, out.tmp());
   }
   out.commit();
 }

@@ -115,7 +115,7 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   {
     std::ofstream f(out.tmp(), std::ios::binary);
     f << text;
-    if (!f) throw dem::InputError(path.string() + ": write failed");
+    if (!f) throw dem::ResourceError(path.string() + ": write failed (disk full?)");
   }
   out.commit();
 }

@@ -6,16 +6,19 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <system_error>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "dem/error.hpp"
+#include "dem/file_lock.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/packing_io.hpp"
 #include "dem/random.hpp"
 #include "dem/units.hpp"
+#include "dem/validate.hpp"
 
 namespace calib {
 namespace {
@@ -309,9 +312,16 @@ PackingLookup find_or_make_packing(const UcsTask& t, int threads) {
   PackingLookup out;
   const std::string key = task_packing_key(t);
   std::filesystem::path file;
+  std::optional<dem::FileLock> lock;  // two runs on one cache: the second waits, then reads the packing
   if (!t.cache_dir.empty()) {
     file = dem::io::packing_cache_path(t.cache_dir, t.mix, key);
     std::error_code ec;
+    std::filesystem::create_directories(file.parent_path(), ec);
+    try {
+      lock.emplace(file, "cached packing");
+    } catch (const dem::ResourceError& e) {  // an unwritable cache: run uncached, as before
+      out.warning = std::string("cache not locked: ") + e.what();
+    }
     if (std::filesystem::exists(file, ec)) {
       try {
         out.packing = dem::io::load_packing(file, key);
@@ -527,6 +537,7 @@ UcsTask task_for_mix(const dem::Mix& mix) {
 }
 
 std::vector<UcsTask> seeded_tasks(const UcsTask& prototype, std::uint64_t first_seed, std::size_t count) {
+  dem::validate::seed_span(first_seed, count, "first seed");
   std::vector<UcsTask> out;
   out.reserve(count);
   for (std::size_t k = 0; k < count; ++k) {
@@ -552,7 +563,7 @@ std::string task_packing_key(const UcsTask& t) {
   return std::string("s") + (buf + 1);  // 16 characters, starting with 's' (never a hex digit)
 }
 
-UcsOutcome run_ucs_task(const UcsTask& t, int threads) noexcept {
+UcsOutcome run_ucs_task(const UcsTask& t, int threads) {
   const auto t0 = Clock::now();
   UcsOutcome out;
   try {
@@ -575,12 +586,9 @@ UcsOutcome run_ucs_task(const UcsTask& t, int threads) noexcept {
     }
     out.ucs_seconds = seconds_since(t1);
     if (!found.warning.empty()) out.message += (out.message.empty() ? "" : "; ") + found.warning;
-  } catch (const std::exception& e) {
+  } catch (const dem::RunError& e) {  // numerical failure: a penalised trial; anything else propagates
     out.ok = false;
     out.message = e.what();
-  } catch (...) {
-    out.ok = false;
-    out.message = "unknown exception in a UCS run";
   }
   out.wall_seconds = seconds_since(t0);
   return out;

@@ -11,7 +11,9 @@
 #include <thread>
 
 #include "calib/calibrate.hpp"
+#include "../validators.hpp"
 #include "dem/error.hpp"
+#include "dem/resources.hpp"
 #include "dem/units.hpp"
 #include "estimator/params_io.hpp"
 
@@ -32,6 +34,7 @@ struct CalibArgs {
   double standin_delay_s = 0.0;
   double sdev_fraction = 0.0;     ///< bond strength sdev / mean (seed 001), tensile and cohesion
   std::uint64_t first_seed = 1;   ///< packing (and bond-draw) seeds first_seed .. first_seed + seeds - 1
+  bool force = false;             ///< run even when the memory estimate exceeds the machine
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--seeds", seeds, "random packings per evaluation (seed 000: 5)")->check(CLI::Range(1, 1000));
@@ -49,10 +52,11 @@ struct CalibArgs {
                     "estimator parameters (JSON from `demcal estimator fit --save` or `demcal savings`); default: "
                     "seed 000 Table 3");
     cmd->add_option("--cache-dir", cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
-    cmd->add_option("--threads", threads, "UCS runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
+    cmd->add_option("--threads", threads, "UCS runs at once (default: all cores; one thread each)")->check(threads_check());
     cmd->add_option("--sdev-fraction", sdev_fraction,
                     "bond strength standard deviation / mean, tensile and cohesion (seed 001; default 0)");
-    cmd->add_option("--first-seed", first_seed, "first packing seed: seeds N .. N + K - 1 (default 1)");
+    cmd->add_option("--first-seed", first_seed, "first packing seed: seeds N .. N + K - 1 (default 1)")->check(seed_check());
+    cmd->add_flag("--force", force, "run even when the memory estimate exceeds this machine's free memory");
     cmd->add_option("--standin-delay-s", standin_delay_s, "seconds per stand-in run (to demonstrate interruption)")
         ->check(CLI::Range(0.0, 60.0));
   }
@@ -65,13 +69,15 @@ struct CalibArgs {
     if (particles != 0.0 && !(std::isfinite(particles) && particles >= 2.0)) throw dem::InputError("--particles must be >= 2");
     if (!(std::isfinite(sdev_fraction) && sdev_fraction >= 0.0 && sdev_fraction <= 2.0))
       throw dem::InputError("--sdev-fraction " + std::to_string(sdev_fraction) + ": must be in [0, 2]");
-    if (first_seed < 1) throw dem::InputError("--first-seed must be >= 1");
+    dem::validate::seed_span(first_seed, seeds, "--first-seed");
     o.spec.seeds = seeds;
     o.spec.first_seed = first_seed;
     o.spec.material.bond.tensile_sdev_fraction = o.spec.material.bond.cohesion_sdev_fraction = sdev_fraction;
     o.spec.genesis.resolution = *dem::parse_resolution(resolution);
     o.spec.genesis.geometry.width_m = o.spec.genesis.geometry.height_m = size_mm * dem::units::kMillimetre;
-    if (particles > 0.0) o.spec.genesis.target_particles = particles;
+    if (particles > 0.0) o.spec.genesis.target_particles = dem::validate::in_range(particles, dem::validate::kParticles, "--particles");
+    if (backend == "dem")  // --threads runs at once, each with its packing in memory
+      dem::resources::require_fits(dem::resources::estimate_run(o.spec.genesis, workers()), force, "calibration");
     o.spec.backend = *calib::parse_backend(backend);
     o.spec.standin.delay_s = standin_delay_s;
     o.tolerance = tol;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../commands.hpp"
+#include "../validators.hpp"
 #include "../output.hpp"
 #include "calib/calibrate.hpp"
 #include "calib/executor.hpp"
@@ -179,7 +180,7 @@ void add_calibrate_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--csv", a->csv, "mix table (default: bundled datasets/no_fines_concrete.csv)");
   auto* target = cmd->add_option("--target-mpa", a->target_mpa, "target mean compressive strength (default: the mix's fc)");
   cmd->add_option("--start", a->start, "estimator (default), cold (a random pick) or a bond strength in MPa");
-  cmd->add_option("--cold-seed", a->cold_seed, "which random pick for --start cold (default 1)");
+  cmd->add_option("--cold-seed", a->cold_seed, "which random pick for --start cold (default 1)")->check(seed_check());
   cmd->add_option("--h5", a->h5, "history file (default: calibration_<mix>_<hash of the inputs>.h5)");
   cmd->add_flag("--restart", a->restart, "discard a history file recorded with other inputs");
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");

@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "../commands.hpp"
+#include "../validators.hpp"
+#include "dem/resources.hpp"
 #include "../output.hpp"
 #include "calib/executor.hpp"
 #include "calib/properties.hpp"
@@ -35,6 +37,7 @@ struct PropertyArgs {
   std::size_t seeds = 3, max_evals = 12;
   std::uint64_t first_seed = 1;
   int threads = 0;
+  bool force = false;  ///< run even when the memory estimate exceeds the machine
   std::string cache_dir;
   bool json = false;
   std::string command_line;
@@ -78,10 +81,13 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
   s.mix = mix;
   s.seeds = a.seeds;
   s.first_seed = a.first_seed;
-  if (a.first_seed < 1) throw dem::InputError("--first-seed must be >= 1");
+  dem::validate::seed_span(a.first_seed, a.seeds, "--first-seed");
   s.genesis.resolution = *dem::parse_resolution(a.resolution);
   s.genesis.geometry.width_m = s.genesis.geometry.height_m = positive(a.size_mm, "--size-mm") * dem::units::kMillimetre;
-  if (given("--particles")) s.genesis.target_particles = positive(a.particles, "--particles");
+  if (given("--particles"))
+    s.genesis.target_particles = dem::validate::in_range(a.particles, dem::validate::kParticles, "--particles");
+  const int at_once = a.threads > 0 ? a.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  dem::resources::require_fits(dem::resources::estimate_run(s.genesis, at_once), a.force, "calibrate-properties");
   s.tensile_test = *calib::parse_lab_test(a.tensile_test);
   s.backend = *calib::parse_backend(a.backend);
   calib::PropertyTargets& t = o.targets;
@@ -248,7 +254,7 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
                   "start sigma_c [MPa], or 'estimator' (default: seed 000 Table 3 at the target UCS or the mix's fc)");
   cmd->add_option("--start-cohesion-ratio", a->start_cohesion_ratio, "start c / sigma_c (default 0.85)");
   cmd->add_option("--seeds", a->seeds, "packings per test and evaluation (default 3)")->check(CLI::Range(1, 1000));
-  cmd->add_option("--first-seed", a->first_seed, "first packing seed (default 1)");
+  cmd->add_option("--first-seed", a->first_seed, "first packing seed (default 1)")->check(seed_check());
   cmd->add_option("--resolution", a->resolution, "coarse|normal|fine")->check(CLI::IsMember({"coarse", "normal", "fine"}));
   cmd->add_option("--particles", a->particles, "particle count of the UCS specimen (overrides --resolution)");
   cmd->add_option("--size-mm", a->size_mm, "cube edge in mm (default 150)");
@@ -256,7 +262,8 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--backend", a->backend, "dem (default) or standin (a cheap known law, for demonstrations and tests)")
       ->check(CLI::IsMember({"dem", "standin"}));
   cmd->add_option("--cache-dir", a->cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
-  cmd->add_option("--threads", a->threads, "runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--threads", a->threads, "runs at once (default: all cores; one thread each)")->check(threads_check());
+  cmd->add_flag("--force", a->force, "run even when the memory estimate exceeds this machine's free memory");
   cmd->add_option("--h5", a->h5, "write the record (demcal/properties/1) to this HDF5 file");
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
   cmd->callback([a, cmd, &ctx] {

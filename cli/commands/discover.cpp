@@ -9,6 +9,7 @@
 #include <string>
 
 #include "../commands.hpp"
+#include "../validators.hpp"
 #include "../output.hpp"
 #include "dem/error.hpp"
 #include "dem/plot/chart.hpp"
@@ -373,6 +374,7 @@ std::vector<std::string> write_plots(const est::DiscoverReport& r, const std::fi
 }
 
 int run_discover(const DiscoverArgs& a) {
+  if (!a.plot_dir.empty()) dem::validate::output_folder(a.plot_dir, "--plot-dir");  // before the analysis
   const auto path = a.csv.empty() ? est::bundled_dataset() : std::filesystem::path(a.csv);
   const est::Dataset data = est::load_dataset(path);
   est::DiscoverOptions o;
@@ -509,7 +511,7 @@ void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx) {
       ->check(CLI::Range(0.0, 0.99));
   cmd->add_option("--permutations", d->permutations, "Monte Carlo permutations when n! > 40320")
       ->check(CLI::Range(19, 1000000));
-  cmd->add_option("--seed", d->seed, "seed of the Monte Carlo permutations");
+  cmd->add_option("--seed", d->seed, "seed of the Monte Carlo permutations")->check(seed_check());
   cmd->add_option("--columns", d->columns, "only these candidate columns (comma separated)")->delimiter(',');
   cmd->add_option("--exclude", d->exclude, "columns not to search (comma separated)")->delimiter(',');
   cmd->add_flag("--no-derived", d->no_derived, "do not derive fines_pct, d50_mm, dmax_mm from frac_* columns");
@@ -521,7 +523,7 @@ void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx) {
                                            "Write a synthetic data set: the base model times a hidden factor, with noise");
   syn->add_option("--out", s->out, "CSV file to write")->required();
   syn->add_option("--rows", s->rows, "rows (>= 7)")->check(CLI::Range(7, 10000));
-  syn->add_option("--seed", s->seed, "seed");
+  syn->add_option("--seed", s->seed, "seed")->check(seed_check());
   syn->add_option("--noise", s->noise, "lognormal noise sigma on sigma_pb (0.02 = 2 %)")->check(CLI::Range(0.0, 0.5));
   syn->add_option("--hidden", s->hidden,
                   "column:form:coefficient, e.g. w_c_ratio:power:-0.6 or age_days:exp:0.004 (default: none)");
@@ -532,7 +534,7 @@ void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx) {
   auto* study = estimator_cmd.add_subcommand(
       "study", "Detection, wrong-column and false-positive rates of discover over many synthetic draws");
   study->add_option("--draws", st->draws, "draws per scenario")->check(CLI::Range(1, 100000));
-  study->add_option("--seed", st->seed, "first seed");
+  study->add_option("--seed", st->seed, "first seed")->check(seed_check());
   study->add_option("--alpha", st->alpha, "significance level")->check(CLI::Range(1e-6, 0.5));
   study->add_option("--permutations", st->permutations, "Monte Carlo permutations per step")->check(CLI::Range(19, 1000000));
   study->add_option("--scenarios", st->scenarios, "only these scenarios (comma separated)")->delimiter(',');

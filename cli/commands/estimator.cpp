@@ -135,6 +135,7 @@ json report_json(const est::EstimatorReport& r) {
   j["loo_mean_abs_rel_error"] = r.loo.mean_abs_rel_error ? json(*r.loo.mean_abs_rel_error) : json(nullptr);
   j["loo_max_abs_rel_error"] = r.loo.max_abs_rel_error ? json(*r.loo.max_abs_rel_error) : json(nullptr);
   j["loo_undefined"] = r.loo.undefined;
+  j["loo_method"] = r.loo.closed_form ? "one-step e/(1-h)" : "refit";
   json per_mix = json::array();
   for (std::size_t i = 0; i < r.own.rows.size(); ++i) {
     const auto& row = r.own.rows[i];

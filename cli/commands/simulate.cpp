@@ -10,6 +10,7 @@
 
 #include "../commands.hpp"
 #include "../output.hpp"
+#include "../validators.hpp"
 #include "bending.hpp"
 #include "dem/config.hpp"
 #include "dem/error.hpp"
@@ -19,7 +20,9 @@
 #include "dem/lab/brazilian.hpp"
 #include "dem/lab/direct_tension.hpp"
 #include "dem/mix.hpp"
+#include "dem/resources.hpp"
 #include "dem/units.hpp"
+#include "dem/validate.hpp"
 
 namespace demcal::cli {
 namespace {
@@ -32,9 +35,9 @@ struct SimulateFlags {
   double depth_mm = NAN, void_diameter_mm = NAN, span_mm = NAN, roller_radius_mm = NAN, fibre_rate = NAN;
   int void_count = -1;
   double target_particles = NAN, jaw_radius_ratio = NAN;
-  long long seed = -1;
+  std::uint64_t seed = 1;
   int threads = 0;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, force = false;
   std::string command_line;
   std::set<std::string> given;  ///< numeric flags present on the command line (NaN is a value, not "absent")
   [[nodiscard]] bool has(const char* flag) const { return given.count(flag) > 0; }
@@ -179,7 +182,7 @@ int report_tension(const SimulateFlags& f, const dem::SimulationConfig& cfg, con
   };
   const auto r = dem::lab::run_direct_tension(packing, mix.density_kg_m3, cfg.material, o);
   if (!r.ok) throw dem::RunError(r.message);
-  if (!r.peak_found) std::cerr << "warning: " << r.message << '\n';
+  if (!r.peak_found || r.modulus_degenerate) std::cerr << "warning: " << r.message << '\n';
   if (!f.h5.empty())
     dem::io::write_tension_h5(f.h5, {mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing, &cfg.material},
                               o, r);
@@ -191,6 +194,7 @@ int report_tension(const SimulateFlags& f, const dem::SimulationConfig& cfg, con
                      {"peak_force_kn", r.peak_force_n / 1e3},
                      {"strain_at_peak", r.strain_at_peak},
                      {"young_modulus_gpa", r.young_modulus_pa / 1e9},
+                     {"modulus_degenerate", r.modulus_degenerate},
                      {"grip_imbalance_at_peak", r.grip_imbalance_at_peak},
                      {"fracture_position", r.fracture_position},
                      {"peak_found", r.peak_found},
@@ -243,14 +247,14 @@ int run_simulate(const SimulateFlags& f) {
   if (!cfg.mix) throw dem::InputError("simulate: no mix given (--mix NAME or `mix = ...` in the config file)");
   const auto table = dem::load_mix_table(cfg.data.value_or(dem::bundled_mix_table()));
   const dem::Mix& mix = table.find(*cfg.mix);
-  if (f.has("--pb-strength-mpa")) cfg.pb_strength_pa = positive_flag(f.pb_strength_mpa, "--pb-strength-mpa") * dem::units::kMPa;
+  if (f.has("--pb-strength-mpa")) cfg.pb_strength_pa = dem::validate::in_range(f.pb_strength_mpa, dem::validate::kStrengthMpa, "--pb-strength-mpa") * dem::units::kMPa;
   if (!cfg.pb_strength_pa) {
     if (!mix.pb_strength_pa)
       throw dem::InputError("simulate: mix \"" + mix.name + "\" has no pb_strength_mpa in " + table.source.string() +
                             "; give --pb-strength-mpa");
     cfg.pb_strength_pa = *mix.pb_strength_pa;
   }
-  if (f.seed >= 0) cfg.seed = static_cast<std::uint64_t>(f.seed);
+  if (f.has("--seed")) cfg.seed = f.seed;
   if (!f.resolution.empty()) {
     const auto r = dem::parse_resolution(f.resolution);
     if (!r) throw dem::InputError("--resolution: '" + f.resolution + "' is not coarse|normal|fine");
@@ -262,15 +266,15 @@ int run_simulate(const SimulateFlags& f) {
     cfg.genesis.geometry.shape = *shape;
   }
   dem::SpecimenGeometry& geo = cfg.genesis.geometry;
-  if (f.has("--width-mm")) geo.width_m = positive_flag(f.width_mm, "--width-mm") * dem::units::kMillimetre;
-  if (f.has("--height-mm")) geo.height_m = positive_flag(f.height_mm, "--height-mm") * dem::units::kMillimetre;
-  if (f.has("--depth-mm")) geo.depth_m = positive_flag(f.depth_mm, "--depth-mm") * dem::units::kMillimetre;
+  if (f.has("--width-mm")) geo.width_m = dem::validate::in_range(f.width_mm, dem::validate::kLengthMm, "--width-mm") * dem::units::kMillimetre;
+  if (f.has("--height-mm")) geo.height_m = dem::validate::in_range(f.height_mm, dem::validate::kLengthMm, "--height-mm") * dem::units::kMillimetre;
+  if (f.has("--depth-mm")) geo.depth_m = dem::validate::in_range(f.depth_mm, dem::validate::kLengthMm, "--depth-mm") * dem::units::kMillimetre;
   if (f.void_count != -1) {
     if (f.void_count < 1 || f.void_count > 3) throw dem::InputError("--void-count: " + std::to_string(f.void_count) + " is not 1, 2 or 3");
     geo.void_count = f.void_count;
   }
   if (f.has("--void-diameter-mm"))
-    geo.void_diameter_m = positive_flag(f.void_diameter_mm, "--void-diameter-mm") * dem::units::kMillimetre;
+    geo.void_diameter_m = dem::validate::in_range(f.void_diameter_mm, dem::validate::kLengthMm, "--void-diameter-mm") * dem::units::kMillimetre;
   if ((f.has("--depth-mm") && geo.shape != dem::Shape::Prism && geo.shape != dem::Shape::HollowBlock) ||
       ((f.void_count != -1 || f.has("--void-diameter-mm")) && geo.shape != dem::Shape::HollowBlock))
     throw dem::InputError("--depth-mm needs --shape prism|hollow-block, --void-count/--void-diameter-mm need --shape hollow-block");
@@ -298,8 +302,8 @@ int run_simulate(const SimulateFlags& f) {
     if (geo.shape != dem::Shape::Prism)
       throw dem::InputError("--test " + f.test + ": needs --shape prism (beam along x: --width-mm length, --depth-mm b, --height-mm h)");
     bend.layout = f.test == "bending3" ? dem::lab::BendingLayout::ThreePoint : dem::lab::BendingLayout::FourPoint;
-    if (f.has("--span-mm")) bend.span_m = positive_flag(f.span_mm, "--span-mm") * dem::units::kMillimetre;
-    if (f.has("--roller-radius-mm")) bend.roller_radius_m = positive_flag(f.roller_radius_mm, "--roller-radius-mm") * dem::units::kMillimetre;
+    if (f.has("--span-mm")) bend.span_m = dem::validate::in_range(f.span_mm, dem::validate::kLengthMm, "--span-mm") * dem::units::kMillimetre;
+    if (f.has("--roller-radius-mm")) bend.roller_radius_m = dem::validate::in_range(f.roller_radius_mm, dem::validate::kLengthMm, "--roller-radius-mm") * dem::units::kMillimetre;
     if (f.has("--fibre-strain-rate-per-s")) bend.fibre_strain_rate_per_s = positive_flag(f.fibre_rate, "--fibre-strain-rate-per-s");
     const double span = bend.span_m > 0.0 ? bend.span_m : 3.0 * geo.height_m;
     if (span + 2.0 * bend.roller_radius_m > geo.width_m)
@@ -308,7 +312,7 @@ int run_simulate(const SimulateFlags& f) {
   } else if (f.has("--span-mm") || f.has("--roller-radius-mm") || f.has("--fibre-strain-rate-per-s")) {
     throw dem::InputError("--span-mm/--roller-radius-mm/--fibre-strain-rate-per-s need --test bending3|bending4");
   }
-  if (f.has("--target-particles")) cfg.genesis.target_particles = positive_flag(f.target_particles, "--target-particles");
+  if (f.has("--target-particles")) cfg.genesis.target_particles = dem::validate::in_range(f.target_particles, dem::validate::kParticles, "--target-particles");
   if (f.has("--sdev-fraction")) {
     if (!std::isfinite(f.sdev_fraction) || f.sdev_fraction < 0.0)
       throw dem::InputError("--sdev-fraction: must be a finite number >= 0");
@@ -324,6 +328,8 @@ int run_simulate(const SimulateFlags& f) {
   if (!f.h5.empty()) dem::h5::AtomicPath probe(f.h5);  // fail early on an unwritable output
   if (!f.packing_out.empty()) dem::h5::AtomicPath probe(f.packing_out);
 
+  // Refuse a run the machine cannot hold before any work (figure in the message; --force skips).
+  dem::resources::require_fits(dem::resources::estimate_run(cfg.genesis), f.force, "simulate");
   Progress progress(f.quiet);
   cfg.genesis.seed = cfg.seed;
   cfg.genesis.threads = f.threads;
@@ -364,7 +370,7 @@ int run_simulate(const SimulateFlags& f) {
   };
   const dem::lab::UniaxialResult r = dem::lab::run_uniaxial(packing, mix.density_kg_m3, cfg.material, cfg.test);
   if (!r.ok) throw dem::RunError(r.message);
-  if (!r.peak_found) std::cerr << "warning: " << r.message << '\n';
+  if (!r.peak_found || r.modulus_degenerate) std::cerr << "warning: " << r.message << '\n';
   if (!f.h5.empty()) {
     dem::io::UniaxialRecord rec{mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing,
                                 &cfg.material, &cfg.test, &r};
@@ -381,6 +387,7 @@ int run_simulate(const SimulateFlags& f) {
                      {"shape", std::string(dem::to_string(packing.geometry.shape))},
                      {"strain_at_peak", r.strain_at_peak},
                      {"young_modulus_gpa", r.young_modulus_pa / 1e9},
+                     {"modulus_degenerate", r.modulus_degenerate},
                      {"poisson_ratio", r.poisson_ratio},
                      {"peak_found", r.peak_found},
                      {"platen_imbalance_at_peak", r.platen_imbalance_at_peak},
@@ -440,7 +447,7 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--data", flags->data, "mix table CSV (default: datasets/no_fines_concrete.csv)");
   sub->add_option("--pb-strength-mpa", flags->pb_strength_mpa, "mean parallel-bond tensile strength [MPa]");
   sub->add_option("--sdev-fraction", flags->sdev_fraction, "bond strength standard deviation / mean (seed 001)");
-  sub->add_option("--seed", flags->seed, "random seed of packing and bond strengths (default 1)");
+  sub->add_option("--seed", flags->seed, "random seed of packing and bond strengths (default 1)")->check(seed_check());
   sub->add_option("--resolution", flags->resolution, "coarse (~2k) | normal (~20k) | fine (~100k particles, 150 mm cube)");
   sub->add_option("--target-particles", flags->target_particles, "particle count (overrides --resolution)");
   sub->add_option("--shape", flags->shape, "cube | cylinder | prism | hollow-block");
@@ -463,15 +470,16 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
                   "brazilian: 0 = flat platens (default); > 1 = curved ISRM jaws of this radius / disc radius (ISRM: 1.5)");
   sub->add_option("--measure-spheres", flags->measure_spheres,
                   "measurement spheres across the mid-section: stress profile at the peak in the JSON/HDF5 (0 = none)");
-  sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)");
+  sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)")->check(threads_check());
   sub->add_option("--h5", flags->h5, "write results to this HDF5 file");
   sub->add_option("--packing-out", flags->packing_out, "also write the packing as text (x y z r in m) for other codes");
   sub->add_flag("--json", flags->json, "print one JSON object on stdout");
   sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
+  sub->add_flag("--force", flags->force, "run even when the memory estimate exceeds this machine's free memory");
   sub->callback([flags, sub, &ctx, &app] {
     for (const char* name : {"--pb-strength-mpa", "--width-mm", "--height-mm", "--target-particles", "--sdev-fraction",
                              "--strain-rate-per-s", "--depth-mm", "--void-diameter-mm", "--span-mm", "--roller-radius-mm",
-                             "--fibre-strain-rate-per-s", "--jaw-radius-ratio"})
+                             "--fibre-strain-rate-per-s", "--jaw-radius-ratio", "--seed"})
       if (sub->get_option(name)->count() > 0) flags->given.insert(name);
     flags->command_line = "demcal simulate";
     for (const auto& s : app.remaining()) flags->command_line += " " + s;

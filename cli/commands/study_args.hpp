@@ -19,9 +19,11 @@
 #include "calib/study/output.hpp"
 #include "calib/study/parameter.hpp"
 #include "calib/study/runs.hpp"
+#include "../validators.hpp"
 #include "dem/error.hpp"
 #include "dem/io/packing_io.hpp"
 #include "dem/mix.hpp"
+#include "dem/resources.hpp"
 #include "dem/units.hpp"
 
 namespace demcal::cli {
@@ -36,14 +38,14 @@ struct StudyArgs {
   double strain_rate = NAN;
   std::vector<std::string> set;  ///< NAME=VALUE base overrides
   int workers = 0;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, force = false;
 
   /// `with_resolution`: false for `convergence` (its levels are the resolutions).
   void add_to(CLI::App* cmd, bool with_resolution = true) {
     cmd->add_option("--mix", mix, "mix name from the table, e.g. \"Gravel A\"")->required();
     cmd->add_option("--data", data, "mix table CSV (default: datasets/no_fines_concrete.csv)");
     cmd->add_option("--seeds", seeds, "random packings per design point (default 5, as seeds 000/001)");
-    cmd->add_option("--first-seed", first_seed, "seeds first-seed .. first-seed + seeds - 1 (default 1)");
+    cmd->add_option("--first-seed", first_seed, "seeds first-seed .. first-seed + seeds - 1 (default 1)")->check(seed_check());
     if (with_resolution) {
       cmd->add_option("--resolution", resolution, "coarse|normal|fine: 2,000 / 20,000 / 100,000 particles per 150 mm cube");
       cmd->add_option("--particles", particles, "particle count per packing (overrides --resolution; tiny runs)");
@@ -57,9 +59,10 @@ struct StudyArgs {
                                       calib::study::parameter_names());
     cmd->add_option("--out", out, "output folder (created if missing; default .)");
     cmd->add_option("--cache-dir", cache_dir, "packing cache folder (default: <out>/.demcal_cache)");
-    cmd->add_option("--workers,--threads", workers, "UCS runs at once (executor workers; default: all cores)");
+    cmd->add_option("--workers,--threads", workers, "UCS runs at once (executor workers; default: all cores)")->check(threads_check());
     cmd->add_flag("--json", json, "print exactly one JSON object to stdout");
     cmd->add_flag("--quiet", quiet, "no progress lines on stderr");
+    cmd->add_flag("--force", force, "run even when the memory estimate exceeds this machine's free memory");
   }
 
   /// The study base (mix, K seeds, genesis, material, loading, cache). InputError naming the flag.
@@ -69,7 +72,7 @@ struct StudyArgs {
     b.mix = table.find(mix);
     if (seeds < 1 || seeds > 1000) throw dem::InputError("--seeds " + std::to_string(seeds) + ": must be in [1, 1000]");
     b.seeds = seeds;
-    if (first_seed < 1) throw dem::InputError("--first-seed: must be >= 1");
+    dem::validate::seed_span(first_seed, seeds, "--first-seed");
     b.first_seed = first_seed;
     const auto r = dem::parse_resolution(resolution);
     if (!r) throw dem::InputError("--resolution '" + resolution + "': not coarse|normal|fine");
@@ -77,9 +80,10 @@ struct StudyArgs {
     if (!(std::isfinite(size_mm) && size_mm > 0.0)) throw dem::InputError("--size-mm: must be a finite number > 0");
     b.genesis.geometry.width_m = b.genesis.geometry.height_m = size_mm * dem::units::kMillimetre;
     if (particles != 0.0) {
-      if (!(std::isfinite(particles) && particles >= 2.0)) throw dem::InputError("--particles: must be >= 2");
-      b.genesis.target_particles = particles;
+      b.genesis.target_particles = dem::validate::in_range(particles, dem::validate::kParticles, "--particles");
     }
+    const int at_once = workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    dem::resources::require_fits(dem::resources::estimate_run(b.genesis, at_once), force, "study");
     double sigma_pa = 0.0;
     if (std::isnan(pb_strength_mpa)) {
       if (!b.mix.pb_strength_pa)

@@ -9,6 +9,7 @@
 
 #include "dem/error.hpp"
 #include "dem/units.hpp"
+#include "dem/validate.hpp"
 
 namespace dem {
 namespace {
@@ -46,11 +47,44 @@ struct Reader {
     return v;
   }
 
+  // A count or a seed: a TOML integer, or a float with a whole value (1e4); 2.5 is refused, not truncated.
+  std::optional<double> whole(const toml::table& t, const std::string& prefix, const char* key, double lo, double hi) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    std::optional<double> v;
+    if (auto i = n->value_exact<std::int64_t>()) v = static_cast<double>(*i);
+    else if (auto d = n->value_exact<double>()) v = *d;
+    if (!v) fail(*n, prefix + key, "expected a whole number");
+    if (!validate::is_whole(*v)) {
+      std::ostringstream s;
+      s << "value " << *v << " is not a whole number";
+      fail(*n, prefix + key, s.str());
+    }
+    if (*v < lo || *v > hi) {
+      std::ostringstream s;
+      s << "value " << *v << " outside [" << lo << ", " << hi << "]";
+      fail(*n, prefix + key, s.str());
+    }
+    return v;
+  }
+
+  // A seed: a TOML integer >= 0 (TOML integers are signed 64-bit, so [0, 2^63 - 1] here; the CLI's
+  // --seed takes the full unsigned 64-bit range).
+  std::optional<std::uint64_t> seed(const toml::table& t, const std::string& prefix, const char* key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return std::nullopt;
+    const auto i = n->value_exact<std::int64_t>();
+    if (!i) fail(*n, prefix + key, "expected a whole number in [0, 9223372036854775807] (an integer, not 1.0 or \"1\")");
+    if (*i < 0) fail(*n, prefix + key, "value " + std::to_string(*i) + " is negative; a seed is >= 0");
+    return static_cast<std::uint64_t>(*i);
+  }
+
   std::optional<std::string> text(const toml::table& t, const std::string& prefix, const char* key) const {
     const toml::node* n = t.get(key);
     if (!n) return std::nullopt;
-    auto s = n->value<std::string>();
+    auto s = n->value_exact<std::string>();
     if (!s) fail(*n, prefix + key, "expected a string");
+    validate::printable(*s, location(file, n->source().begin.line, prefix + key));
     return s;
   }
 
@@ -86,7 +120,7 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
     std::filesystem::path p(*d);
     c.data = p.is_absolute() ? p : source.parent_path() / p;
   }
-  if (auto s = r.number(root, "", "seed", 0, 9.0e15)) c.seed = static_cast<std::uint64_t>(*s);
+  if (auto s = r.seed(root, "", "seed")) c.seed = *s;
   GenesisOptions& g = c.genesis;
   if (const auto* t = r.section(root, "specimen")) {
     r.check_keys(*t, "specimen.", {"shape", "width_mm", "height_mm", "depth_mm", "void_count", "void_diameter_mm",
@@ -96,17 +130,18 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
       if (!shape) r.fail(*t->get("shape"), "specimen.shape", "expected \"cube\", \"cylinder\", \"prism\" or \"hollow-block\"");
       g.geometry.shape = *shape;
     }
-    set(g.geometry.width_m, r.number(*t, "specimen.", "width_mm", 0, 1e4, true), units::kMillimetre);
-    set(g.geometry.height_m, r.number(*t, "specimen.", "height_mm", 0, 1e4, true), units::kMillimetre);
-    set(g.geometry.depth_m, r.number(*t, "specimen.", "depth_mm", 0, 1e4, true), units::kMillimetre);
-    if (auto v = r.number(*t, "specimen.", "void_count", 1, 3)) g.geometry.void_count = static_cast<int>(*v);
-    set(g.geometry.void_diameter_m, r.number(*t, "specimen.", "void_diameter_mm", 0, 1e4, true), units::kMillimetre);
+    set(g.geometry.width_m, r.number(*t, "specimen.", "width_mm", validate::kLengthMm.lo, validate::kLengthMm.hi), units::kMillimetre);
+    set(g.geometry.height_m, r.number(*t, "specimen.", "height_mm", validate::kLengthMm.lo, validate::kLengthMm.hi), units::kMillimetre);
+    set(g.geometry.depth_m, r.number(*t, "specimen.", "depth_mm", validate::kLengthMm.lo, validate::kLengthMm.hi), units::kMillimetre);
+    if (auto v = r.whole(*t, "specimen.", "void_count", 1, 3)) g.geometry.void_count = static_cast<int>(*v);
+    set(g.geometry.void_diameter_m, r.number(*t, "specimen.", "void_diameter_mm", validate::kLengthMm.lo, validate::kLengthMm.hi), units::kMillimetre);
     if (auto s = r.text(*t, "specimen.", "resolution")) {
       const auto res = parse_resolution(*s);
       if (!res) r.fail(*t->get("resolution"), "specimen.resolution", "expected coarse|normal|fine");
       g.resolution = *res;
     }
-    if (auto v = r.number(*t, "specimen.", "target_particles", 2, 1e8)) g.target_particles = *v;
+    if (auto v = r.whole(*t, "specimen.", "target_particles", validate::kParticles.lo, validate::kParticles.hi))
+      g.target_particles = *v;
     if (auto v = r.number(*t, "specimen.", "cutoff_mm", 0, 1e3, true)) g.cutoff_m = *v * units::kMillimetre;
   }
   if (const auto* t = r.section(root, "genesis")) {
@@ -115,7 +150,7 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
     set(g.target_porosity, r.number(*t, "genesis.", "target_porosity", 0.2, 0.7));
     set(g.isotropic_stress_pa, r.number(*t, "genesis.", "isotropic_stress_mpa", 0, 100, true), units::kMPa);
     set(g.bond_gap_ratio, r.number(*t, "genesis.", "bond_gap_ratio", 0, 1));
-    set(g.min_coordination, r.number(*t, "genesis.", "min_coordination", 0, 12));
+    set(g.min_coordination, r.whole(*t, "genesis.", "min_coordination", 0, 12));
     set(g.max_size_ratio, r.number(*t, "genesis.", "max_size_ratio", 1, 100, true));
     set(g.equilibrium_ratio, r.number(*t, "genesis.", "equilibrium_ratio", 0, 1, true));
     if (auto f = r.text(*t, "genesis.", "floaters")) {
@@ -139,7 +174,8 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
     set(m.bond.effective_modulus_pa, r.number(*t, "bond.", "effective_modulus_gpa", 0, 1e4, true), units::kGPa);
     set(m.bond.stiffness_ratio, r.number(*t, "bond.", "stiffness_ratio", 0, 100, true));
     set(m.bond.moment_factor, r.number(*t, "bond.", "moment_factor", 0, 1));
-    if (auto v = r.number(*t, "bond.", "tensile_strength_mpa", 0, 1e5, true)) c.pb_strength_pa = *v * units::kMPa;
+    if (auto v = r.number(*t, "bond.", "tensile_strength_mpa", validate::kStrengthMpa.lo, validate::kStrengthMpa.hi))
+      c.pb_strength_pa = *v * units::kMPa;
     set(m.bond.tensile_sdev_fraction, r.number(*t, "bond.", "tensile_sdev_fraction", 0, 10));
     if (auto v = r.number(*t, "bond.", "cohesion_mpa", 0, 1e5, true)) c.cohesion_pa = m.bond.cohesion_pa = *v * units::kMPa;
     if (t->get("cohesion_mpa") && t->get("cohesion_ratio"))
@@ -167,6 +203,7 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
 }
 
 SimulationConfig load_simulation_config(const std::filesystem::path& path) {
+  validate::regular_file(path, "configuration file");
   std::ifstream in(path);
   if (!in) throw InputError(location(path, 0) + ": cannot open configuration file");
   std::ostringstream ss;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dem/csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "dem/error.hpp"
+#include "dem/resources.hpp"
 
 namespace dem {
 namespace {
@@ -75,8 +77,13 @@ std::optional<std::size_t> CsvTable::column(std::string_view name) const {
 
 std::size_t CsvTable::require_column(std::string_view name) const {
   if (auto c = column(name)) return *c;
-  throw InputError(location(source, header_line) + ": missing required column '" + std::string(name) +
-                   "'");
+  std::string hint;
+  if (header.size() == 1 && header.front().find(';') != std::string::npos)
+    hint = " (the header is one field with ';' in it: the file looks semicolon-separated, as some spreadsheets "
+           "export; save it as comma-separated CSV, with '.' as the decimal point)";
+  else if (header.size() == 1 && header.front().find('\t') != std::string::npos)
+    hint = " (the header is one field with tabs in it: the file looks tab-separated; save it as comma-separated CSV)";
+  throw InputError(location(source, header_line) + ": missing required column '" + std::string(name) + "'" + hint);
 }
 
 const std::string& CsvTable::text(std::size_t row, std::size_t col) const { return rows.at(row).at(col); }
@@ -94,6 +101,14 @@ double CsvTable::number(std::size_t row, std::size_t col) const {
   return *v;
 }
 
+double CsvTable::in_range(std::size_t row, std::size_t col, const validate::Range& r) const {
+  const double v = number(row, col);
+  if (std::isfinite(v) && v >= r.lo && v <= r.hi) return v;
+  std::ostringstream s;
+  s << "value " << text(row, col) << " outside [" << r.lo << ", " << r.hi << "] " << r.unit;
+  fail(row, col, s.str());
+}
+
 double CsvTable::positive(std::size_t row, std::size_t col) const {
   const double v = number(row, col);
   if (!(v > 0.0)) fail(row, col, "value " + text(row, col) + " must be > 0");
@@ -109,10 +124,16 @@ double CsvTable::non_negative(std::size_t row, std::size_t col) const {
 CsvTable parse_csv(std::string_view text, const std::filesystem::path& source) {
   CsvTable t;
   t.source = source;
+  if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
+    const auto line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
+    throw InputError(location(source, line) + ": NUL byte in the file (a binary file, or UTF-16 text? save it as UTF-8 CSV)");
+  }
+  // CR-only line endings (classic Mac exports): no LF anywhere, so CR ends a line.
+  const char eol = text.find('\n') == std::string_view::npos && text.find('\r') != std::string_view::npos ? '\r' : '\n';
   std::size_t line_no = 0, pos = 0;
   bool have_header = false;
   while (pos <= text.size()) {
-    const std::size_t end = text.find('\n', pos);
+    const std::size_t end = text.find(eol, pos);
     std::string_view line = text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
     pos = end == std::string_view::npos ? text.size() + 1 : end + 1;
     ++line_no;
@@ -146,6 +167,8 @@ CsvTable parse_csv(std::string_view text, const std::filesystem::path& source) {
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {
+  validate::regular_file(path, "CSV file");
+  resources::require_file_fits(path, "CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(location(path, 0) + ": cannot open file for reading");
   std::ostringstream ss;

@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <unordered_map>
 
 #include "dem/error.hpp"
 #include "dem/units.hpp"
+#include "dem/validate.hpp"
 
 namespace dem {
 
@@ -91,13 +93,15 @@ MixTable load_mix_table(const std::filesystem::path& path) {
       throw InputError(location(path, csv.header_line, csv.header[frac_cols[k].first]) +
                        ": sieve fraction overlaps " + csv.header[frac_cols[k - 1].first]);
 
+  std::unordered_map<std::string, std::size_t> first_line;  // name -> line (O(1) duplicate check)
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
     Mix m;
     m.line = csv.line_numbers[r];
     m.name = csv.text(r, c_name);
     if (m.name.empty()) csv.fail(r, c_name, "empty mix name");
-    for (const Mix& other : t.mixes)
-      if (other.name == m.name) csv.fail(r, c_name, "duplicated mix name \"" + m.name + "\"");
+    validate::printable(m.name, location(path, m.line, "name"));
+    if (const auto [it, fresh] = first_line.emplace(m.name, m.line); !fresh)
+      csv.fail(r, c_name, "duplicated mix name \"" + m.name + "\" (first on line " + std::to_string(it->second) + ")");
     const auto agg = parse_aggregate(csv.text(r, c_agg));
     if (!agg) csv.fail(r, c_agg, "unknown aggregate '" + csv.text(r, c_agg) + "' (gravel|crushed|lightweight)");
     m.aggregate = *agg;
@@ -114,9 +118,9 @@ MixTable load_mix_table(const std::filesystem::path& path) {
     if (std::abs(sum - 100.0) > 0.5)
       throw InputError(location(path, m.line, "frac_*") + ": grading fractions sum to " + std::to_string(sum) +
                        " %, expected 100 %");
-    m.density_kg_m3 = csv.positive(r, c_rho);
-    m.fc_pa = csv.positive(r, c_fc) * units::kMPa;
-    if (c_pb && !csv.text(r, *c_pb).empty()) m.pb_strength_pa = csv.positive(r, *c_pb) * units::kMPa;
+    m.density_kg_m3 = csv.in_range(r, c_rho, validate::kDensityKgM3);
+    m.fc_pa = csv.in_range(r, c_fc, validate::kStrengthMpa) * units::kMPa;
+    if (c_pb && !csv.text(r, *c_pb).empty()) m.pb_strength_pa = csv.in_range(r, *c_pb, validate::kStrengthMpa) * units::kMPa;
     t.mixes.push_back(std::move(m));
   }
   return t;

@@ -10,19 +10,26 @@
 
 #include "dem/bond/parallel_bond.hpp"
 #include "dem/contact/linear_contact.hpp"
+#include "dem/error.hpp"
 #include "dem/random.hpp"
 #include "dem/units.hpp"
 
 namespace dem {
 namespace {
 
-double truncated_normal(Rng& rng, double mean, double sdev_fraction) {
+// A normal draw of mean * (1 + s N(0, 1)), redrawn until positive (Potyondy 2004: strengths are
+// normally distributed, a bond has no negative strength). For mean > 0 and s <= 10 (the validated
+// range) a positive draw comes within a few tries; 1,000 rejections mean the parameters admit none.
+double truncated_normal(Rng& rng, double mean, double sdev_fraction, const char* what) {
   if (sdev_fraction <= 0.0) return mean;
   for (int k = 0; k < 1000; ++k) {
     const double v = mean * (1.0 + sdev_fraction * rng.normal());
     if (v > 0.0) return v;
   }
-  return mean * 1e-3;
+  std::ostringstream s;
+  s << "bond " << what << ": mean " << mean << " Pa with sdev fraction " << sdev_fraction
+    << " gave no positive strength in 1000 draws (the mean must be > 0)";
+  throw InputError(s.str());
 }
 
 // Branch-free sign (0 at 0): the damping signs are unpredictable, a branch would mispredict often.
@@ -48,8 +55,9 @@ std::size_t System::install_bonds(double gap_tolerance_m, std::uint64_t seed) {
     if (d - p.radius_m[pr[0]] - p.radius_m[pr[1]] > gap_tolerance_m) continue;
     bonds.ends.push_back(pr);
     bonds.rest_distance_m.push_back(d);
-    const double sc = truncated_normal(rng, material.bond.tensile_strength_pa, material.bond.tensile_sdev_fraction);
-    const double c = truncated_normal(rng, material.bond.cohesion_pa, material.bond.cohesion_sdev_fraction);
+    const double sc = truncated_normal(rng, material.bond.tensile_strength_pa, material.bond.tensile_sdev_fraction,
+                                       "tensile strength");
+    const double c = truncated_normal(rng, material.bond.cohesion_pa, material.bond.cohesion_sdev_fraction, "cohesion");
     bonds.strength.push_back({sc, c});
     bonds.constants.push_back(bond::bond_constants(
         material.bond, p.radius_m[pr[0]], p.radius_m[pr[1]],

@@ -3,10 +3,12 @@
 
 #include <array>
 #include <sstream>
+#include <unordered_map>
 
 #include "dem/error.hpp"
 #include "dem/mix.hpp"
 #include "dem/units.hpp"
+#include "dem/validate.hpp"
 
 namespace estimator {
 namespace {
@@ -30,23 +32,24 @@ Dataset from_table(dem::CsvTable table) {
   const std::size_t c_rho = table.require_column(kDensityColumn);
   const std::size_t c_fc = table.require_column(kFcColumn);
   const std::size_t c_pb = table.require_column(kTargetColumn);
+  std::unordered_map<std::string, std::size_t> first_line;  // name -> line (O(1) duplicate check)
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     Observation o;
     o.line = table.line_numbers[r];
     o.name = table.text(r, c_name);
     if (o.name.empty()) table.fail(r, c_name, "empty mix name");
-    for (const auto& other : d.rows)
-      if (other.name == o.name)
-        table.fail(r, c_name, "duplicated mix name \"" + o.name + "\" (first on line " + std::to_string(other.line) + ")");
+    dem::validate::printable(o.name, dem::location(table.source, o.line, kNameColumn));
+    if (const auto [it, fresh] = first_line.emplace(o.name, o.line); !fresh)
+      table.fail(r, c_name, "duplicated mix name \"" + o.name + "\" (first on line " + std::to_string(it->second) + ")");
     const auto agg = dem::parse_aggregate(table.text(r, c_agg));
     if (!agg) table.fail(r, c_agg, "unknown aggregate '" + table.text(r, c_agg) + "' (expected gravel|crushed|lightweight)");
     const auto grad = dem::parse_grading(table.text(r, c_grad));
     if (!grad) table.fail(r, c_grad, "unknown grading '" + table.text(r, c_grad) + "' (expected A|C|N)");
     o.input.aggregate = *agg;
     o.input.grading = *grad;
-    o.input.density_kg_m3 = table.positive(r, c_rho);
-    o.input.fc_pa = table.positive(r, c_fc) * dem::units::kMPa;
-    o.pb_strength_pa = table.positive(r, c_pb) * dem::units::kMPa;
+    o.input.density_kg_m3 = table.in_range(r, c_rho, dem::validate::kDensityKgM3);
+    o.input.fc_pa = table.in_range(r, c_fc, dem::validate::kStrengthMpa) * dem::units::kMPa;
+    o.pb_strength_pa = table.in_range(r, c_pb, dem::validate::kStrengthMpa) * dem::units::kMPa;
     d.rows.push_back(std::move(o));
   }
   d.table = std::move(table);

@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "dem/error.hpp"
+#include "dem/units.hpp"
 #include "residual.hpp"
 
 namespace estimator {
@@ -165,6 +166,11 @@ Identifiability analyse_identifiability(const Eigen::MatrixXd& jacobian) {
 std::vector<bool> choose_fixed(const Eigen::MatrixXd& jacobian, std::span<const std::size_t> preference,
                                std::vector<bool> already_fixed) {
   const auto n = static_cast<std::size_t>(jacobian.cols());
+  // A non-finite Jacobian has no rank: say so instead of failing the assertion below (values at the
+  // edge of the validated ranges can still overflow a model term).
+  if (!jacobian.allFinite())
+    throw dem::RunError("estimator: the model's Jacobian is not finite at the start values (extreme values in the "
+                        "data overflow a model term; check the density, fc and pb_strength columns)");
   std::vector<bool> fixed = already_fixed.empty() ? std::vector<bool>(n, false) : std::move(already_fixed);
   DEM_ASSERT(fixed.size() == n, "one flag per column");
   std::vector<std::size_t> order(preference.begin(), preference.end());
@@ -269,6 +275,7 @@ std::vector<double> leverage(const BoundModel& model, const Dataset& data, const
 
 LooResult leave_one_out(const BoundModel& model, const Dataset& data, const FitResult& full) {
   LooResult loo;
+  loo.closed_form = full.rows.size() > kLooRefitMaxRows;
   const auto h = leverage(model, data, full);
   const auto lin = linearise(model, data, full.params, full.residual, full.rows);
   std::vector<bool> keep(full.fixed.size());
@@ -300,6 +307,19 @@ LooResult leave_one_out(const BoundModel& model, const Dataset& data, const FitR
       loo.rows.push_back(std::move(row));
       continue;
     }
+    const double measured = data.rows[row.row].pb_strength_pa;
+    if (loo.closed_form) {
+      // One-step LOO residual r_i / (1 - h_ii), mapped back through the residual's definition.
+      const double r = lin.residuals(static_cast<Eigen::Index>(i)) / (1.0 - h[i]);
+      const double predicted = full.residual == ResidualKind::Absolute ? measured + r * dem::units::kMPa : measured * std::exp(r);
+      row.predicted_pa = predicted;
+      row.rel_error = (predicted - measured) / measured;
+      sum += std::abs(*row.rel_error);
+      worst = std::max(worst, std::abs(*row.rel_error));
+      ++defined;
+      loo.rows.push_back(std::move(row));
+      continue;
+    }
     FitOptions options;
     options.residual = full.residual;
     options.start = full.params;
@@ -309,7 +329,6 @@ LooResult leave_one_out(const BoundModel& model, const Dataset& data, const FitR
     const FitResult f = fit(model, data, options);
     if (!f.solver.usable) row.note = "refit unusable: " + f.solver.message;
     const double predicted = predict_pa(model, f.params, model.rows[row.row]);
-    const double measured = data.rows[row.row].pb_strength_pa;
     row.predicted_pa = predicted;
     row.rel_error = (predicted - measured) / measured;
     sum += std::abs(*row.rel_error);

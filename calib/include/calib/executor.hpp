@@ -21,8 +21,9 @@ class Executor {
  public:
   virtual ~Executor() = default;
   /// Runs every task and returns the outcomes in task order. Thread-safe: several calibrations
-  /// may submit batches at once and share the workers. Never throws for a failed run (the outcome
-  /// says ok = false).
+  /// may submit batches at once and share the workers. A numerically failed run is an outcome with
+  /// ok = false; an exception thrown by a task (input error, resource exhaustion, bug) or by
+  /// `on_done` is rethrown here once the whole batch has finished (the first one, in finishing order).
   [[nodiscard]] virtual std::vector<UcsOutcome> run(const std::vector<UcsTask>& batch,
                                                     const TaskDone& on_done = {}) = 0;
   /// How many tasks run at the same time.
@@ -32,7 +33,8 @@ class Executor {
 /// A pool of `workers` threads (0: std::thread::hardware_concurrency()). Each run gets
 /// `threads_per_run` DEM threads (default 1: with several runs in flight, one thread each is the
 /// efficient split, and results do not depend on the thread count). Tasks are taken in batch
-/// order, first come first served across concurrent batches.
+/// order, first come first served across concurrent batches. The constructor throws
+/// dem::ResourceError (after joining the threads it started) when a worker thread cannot start.
 class LocalExecutor final : public Executor {
  public:
   explicit LocalExecutor(int workers = 0, int threads_per_run = 1);

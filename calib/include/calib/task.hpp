@@ -141,8 +141,11 @@ struct UcsOutcome {
 /// collide with it.
 [[nodiscard]] std::string task_packing_key(const UcsTask& task);
 
-/// Runs one task with `threads` DEM threads (results do not depend on it). Never throws.
-[[nodiscard]] UcsOutcome run_ucs_task(const UcsTask& task, int threads = 1) noexcept;
+/// Runs one task with `threads` DEM threads (results do not depend on it). A numerical failure of
+/// genesis or of the test (dem::RunError, or a run that reports ok = false) is an outcome with
+/// ok = false: the calibration penalises that trial. Anything else (an InputError, a
+/// ResourceError, std::bad_alloc, a bug) is not a property of the trial and propagates.
+[[nodiscard]] UcsOutcome run_ucs_task(const UcsTask& task, int threads = 1);
 
 /// JSON text of a task / outcome (all fields), and back; from_json throws dem::InputError on
 /// malformed text. The round trip is exact (doubles are written in shortest round-trip form).

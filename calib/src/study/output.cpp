@@ -38,7 +38,7 @@ void write_text(const std::filesystem::path& tmp, const std::filesystem::path& t
   if (!f) throw dem::InputError(target.string() + ": cannot write");
   f << text;
   f.close();
-  if (!f) throw dem::InputError(target.string() + ": write failed");
+  if (!f) throw dem::ResourceError(target.string() + ": write failed (disk full?)");
 }
 
 }  // namespace
@@ -80,6 +80,7 @@ void write_study_files(const StudyFiles& files, const StudyOutput& out) {
     staged.push_back(std::make_unique<h5::AtomicPath>(files.h5));
     h5::Handle f = h5::create_file(staged.back()->tmp());
     out.write_h5(f.id());
+    h5::flush_file(f, staged.back()->tmp());
   }
   if (!files.png.empty() && out.write_png) {
     staged.push_back(std::make_unique<h5::AtomicPath>(files.png));

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "dem/validate.hpp"
+
 namespace dem {
 
 struct CsvTable {
@@ -29,12 +31,16 @@ struct CsvTable {
   [[nodiscard]] double positive(std::size_t row, std::size_t col) const;
   /// A finite number >= 0.
   [[nodiscard]] double non_negative(std::size_t row, std::size_t col) const;
+  /// A finite number inside a physical range (validate.hpp); the message names file, line, column,
+  /// the value and the range.
+  [[nodiscard]] double in_range(std::size_t row, std::size_t col, const validate::Range& r) const;
   /// InputError at row/col with a message.
   [[noreturn]] void fail(std::size_t row, std::size_t col, const std::string& what) const;
 };
 
-/// Reads a CSV file. InputError when unreadable, empty, without data rows, with an empty or
-/// duplicated header name, or with a row whose width differs from the header's.
+/// Reads a CSV file. InputError when not a regular file, unreadable, binary (a NUL byte), empty, without data rows, with an empty or
+/// duplicated header name, or with a row whose width differs from the header's. Line endings LF,
+/// CRLF or CR-only (old Mac exports) are read; a semicolon-separated header gets a hint.
 [[nodiscard]] CsvTable read_csv(const std::filesystem::path& path);
 /// Same, from text (source is used in messages only).
 [[nodiscard]] CsvTable parse_csv(std::string_view text, const std::filesystem::path& source);

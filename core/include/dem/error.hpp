@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Error channels (STYLE.md §7): InputError for bad input (CLI exit 2), RunError for a numerical
-/// failure that stops a run (CLI exit 3). Bugs are caught with DEM_ASSERT.
+/// failure that stops a run (CLI exit 3), ResourceError for an exhausted or failing resource (disk
+/// full, no memory, a thread that cannot start; CLI exit 1). Bugs are caught with DEM_ASSERT.
 #include <cstddef>
 #include <filesystem>
 #include <stdexcept>
@@ -18,6 +19,12 @@ class InputError : public std::runtime_error {
 
 /// Numerical failure of a simulation (NaN, runaway kinetic energy); the message names the likely cause.
 class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The machine, not the input: a write that fails (disk full, quota), memory or threads exhausted.
+class ResourceError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

@@ -82,6 +82,7 @@ void write_bending_h5(const std::filesystem::path& path, const BendingRecord& re
     write_profile_group(f.id(), r.profile);  // nothing without measurement spheres
     write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
                            r.bond_status);
+    h5::flush_file(f, out.tmp());
   }
   out.commit();
 }

@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "dem/io/h5.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <mutex>
+#include <set>
 #include <cstdio>
 #include <fstream>
 #include <system_error>
@@ -28,8 +33,14 @@ std::string object_name(hid_t loc, const std::string& name) {
   return std::string(fbuf) + ":" + path + name;
 }
 
+// Reading is about the input (a missing or malformed file: exit 2); a failed create or write is the
+// machine's (disk full, quota, I/O error: exit 1).
 [[noreturn]] void fail(hid_t loc, const std::string& name, const char* what) {
-  throw InputError("HDF5: " + std::string(what) + " " + object_name(loc, name));
+  const std::string msg = "HDF5: " + std::string(what) + " " + object_name(loc, name);
+  const std::string_view w(what);
+  if (w.starts_with("cannot create") || w.starts_with("cannot write"))
+    throw ResourceError(msg + " (disk full or not writable?)");
+  throw InputError(msg);
 }
 
 hid_t check(hid_t id, hid_t loc, const std::string& name, const char* what) {
@@ -116,8 +127,14 @@ void Handle::close() {
 
 Handle create_file(const std::filesystem::path& path) {
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (id < 0) throw InputError(path.string() + ": cannot create HDF5 file (is the folder writable?)");
+  // The folder was checked by AtomicPath: a failure here is the disk's (full, quota, I/O error).
+  if (id < 0) throw ResourceError(path.string() + ": cannot create HDF5 file (disk full or folder not writable?)");
   return {id, Handle::Kind::File};
+}
+
+void flush_file(const Handle& file, const std::filesystem::path& path) {
+  if (H5Fflush(file.id(), H5F_SCOPE_LOCAL) < 0)
+    throw ResourceError(path.string() + ": cannot write HDF5 file to disk (disk full or I/O error?)");
 }
 
 Handle open_file(const std::filesystem::path& path, bool writable) {
@@ -248,6 +265,20 @@ std::vector<std::string> read_strings(hid_t loc, const std::string& name) {
   return out;
 }
 
+void remove_stale_temporaries(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir.empty() ? "." : dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto at = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + at + 5, &end, 10);
+    if (pid <= 0 || end == nullptr || *end != '-') continue;  // not ".<file>.tmp-<pid>-<n>"
+    if (pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(e.path(), ec);
+  }
+}
+
 AtomicPath::AtomicPath(std::filesystem::path target) : target_(std::move(target)) {
   static std::atomic<unsigned> counter{0};
   const auto dir = target_.has_parent_path() ? target_.parent_path() : std::filesystem::path(".");
@@ -256,6 +287,13 @@ AtomicPath::AtomicPath(std::filesystem::path target) : target_(std::move(target)
     throw InputError(target_.string() + ": output folder '" + dir.string() + "' does not exist");
   if (std::filesystem::is_directory(target_, ec))
     throw InputError(target_.string() + ": output path is a folder");
+  {
+    // Once per folder and process: the temporaries of writers that were killed (their pid is gone).
+    static std::mutex mutex;
+    static std::set<std::filesystem::path> cleaned;
+    const std::lock_guard lock(mutex);
+    if (cleaned.insert(std::filesystem::absolute(dir, ec)).second) remove_stale_temporaries(dir);
+  }
   tmp_ = dir / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
                 std::to_string(counter++));
   {
@@ -275,7 +313,7 @@ AtomicPath::~AtomicPath() {
 void AtomicPath::commit() {
   std::error_code ec;
   std::filesystem::rename(tmp_, target_, ec);
-  if (ec) throw InputError(target_.string() + ": cannot move finished output into place: " + ec.message());
+  if (ec) throw ResourceError(target_.string() + ": cannot move finished output into place: " + ec.message());
   committed_ = true;
 }
 

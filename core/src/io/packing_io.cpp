@@ -93,6 +93,7 @@ void save_packing(const Packing& p, const std::filesystem::path& path, std::stri
     h5::write_vector(r, "radius_m", std::span<const double>(p.radius_m), "m");
     h5::write_vector(r, "box_min_m", std::span<const double>(xyz(p.box_min_m)), "m");
     h5::write_vector(r, "box_max_m", std::span<const double>(xyz(p.box_max_m)), "m");
+    h5::flush_file(f, out.tmp());
   }
   out.commit();
 }

@@ -128,6 +128,7 @@ void write_brazilian_h5(const std::filesystem::path& path, const LabRecordContex
     }
     write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
                            r.bond_status);
+    h5::flush_file(f, out.tmp());
   }
   out.commit();
 }
@@ -168,6 +169,7 @@ void write_tension_h5(const std::filesystem::path& path, const LabRecordContext&
     write_profile_group(f.id(), r.profile);
     write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
                            r.bond_status);
+    h5::flush_file(f, out.tmp());
   }
   out.commit();
 }

@@ -197,6 +197,7 @@ void write_uniaxial_h5(const std::filesystem::path& path, const UniaxialRecord& 
     write_profile_group(f.id(), r.profile);  // with --measure-spheres only
     write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
                            r.bond_status);
+    h5::flush_file(f, out.tmp());
   }
   out.commit();
 }

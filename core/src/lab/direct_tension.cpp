@@ -165,6 +165,7 @@ DirectTensionResult run_direct_tension(const Packing& packing, double bulk_densi
     }
   }
   res.young_modulus_pa = least_squares_slope(e, sg);
+  res.modulus_degenerate = degenerate_window(e);
   // Fracture position: median height of the breaks after the peak, between the grip faces.
   std::vector<double> zb;
   for (const auto& ev : s.bonds.events)
@@ -186,6 +187,8 @@ DirectTensionResult run_direct_tension(const Packing& packing, double bulk_densi
   if (res.ok && !res.peak_found)
     res.message = "no post-peak drop below " + std::to_string(opt.stop_fraction) + " x peak force before the strain limit " +
                   std::to_string(opt.max_strain);
+  if (res.ok && res.modulus_degenerate)
+    res.message += (res.message.empty() ? "" : "; ") + degenerate_window_warning(e.size());
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dem/error.hpp"
+#include "dem/lab/load_curve.hpp"
 #include "dem/system.hpp"
 #include "dem/units.hpp"
 
@@ -237,6 +238,7 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   }
   res.young_modulus_pa = slope(ea, sa);
   res.poisson_ratio = slope(ea, la);
+  res.modulus_degenerate = degenerate_window(ea);
   res.broken_tension = s.bonds.count(BondStatus::BrokenTension);
   res.broken_shear = s.bonds.count(BondStatus::BrokenShear);
   res.breaks = s.bonds.events;
@@ -251,6 +253,8 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   if (res.ok && !res.peak_found)
     res.message = "no post-peak drop below " + std::to_string(opt.stop_fraction) + " x peak before the strain limit " +
                   std::to_string(opt.max_strain);
+  if (res.ok && res.modulus_degenerate)
+    res.message += (res.message.empty() ? "" : "; ") + degenerate_window_warning(ea.size());
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -95,10 +95,17 @@ struct LooResult {
   std::optional<double> mean_abs_rel_error;      ///< over the rows where it is defined
   std::optional<double> max_abs_rel_error;
   std::size_t undefined = 0;
+  bool closed_form = false;  ///< true: the one-step (leverage) form below, not n Ceres refits
 };
 
+/// Up to this many fitted rows leave_one_out() refits with Ceres; above it, n refits of n rows each
+/// (O(n^2): 71 s at 2,000 rows) give way to the one-step form e_i / (1 - h_ii) (Cook & Weisberg 1982),
+/// whose error against the refit shrinks as 1/n.
+inline constexpr std::size_t kLooRefitMaxRows = 200;
+
 /// Leave-one-out: refits without each row (same fixed set, started at the full optimum) and predicts
-/// it. Undefined for a row of leverage 1: without it, some free parameter has no data.
+/// it; above kLooRefitMaxRows rows the linearised one-step form instead. Undefined for a row of
+/// leverage 1: without it, some free parameter has no data.
 [[nodiscard]] LooResult leave_one_out(const BoundModel& model, const Dataset& data, const FitResult& full);
 
 struct MultiStartOptions {

@@ -35,6 +35,9 @@ class Handle {
 };
 
 [[nodiscard]] Handle create_file(const std::filesystem::path& path);  ///< truncates
+/// Flushes a file being written; ResourceError (disk full, I/O error) instead of a silently truncated
+/// file. Call it as the last step of a writer, before AtomicPath::commit().
+void flush_file(const Handle& file, const std::filesystem::path& path);
 [[nodiscard]] Handle open_file(const std::filesystem::path& path, bool writable = false);
 [[nodiscard]] Handle create_group(hid_t loc, const std::string& name);
 [[nodiscard]] Handle open_group(hid_t loc, const std::string& name);
@@ -70,6 +73,11 @@ void write_strings(hid_t loc, const std::string& name, const std::vector<std::st
 [[nodiscard]] std::vector<double> read_matrix(hid_t loc, const std::string& name, std::size_t& rows,
                                               std::size_t& cols);
 [[nodiscard]] std::vector<std::string> read_strings(hid_t loc, const std::string& name);
+
+/// Removes the temporaries ".<file>.tmp-<pid>-<n>" in `dir` whose writer (pid) no longer exists
+/// (killed by kill -9 or Ctrl-C). AtomicPath calls it once per folder and process, so every command
+/// that writes into a folder cleans it.
+void remove_stale_temporaries(const std::filesystem::path& dir);
 
 /// Output written to a temporary sibling and renamed onto the target by commit(); if the object is
 /// destroyed without commit() (exception, error) the temporary is removed, so no partial file is left.

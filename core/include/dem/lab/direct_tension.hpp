@@ -41,6 +41,7 @@ struct DirectTensionResult {
   double peak_force_n = 0.0;
   double strain_at_peak = 0.0;       ///< grip opening / gauge length
   double young_modulus_pa = 0.0;     ///< slope of stress on strain between 10 % and 50 % of the peak
+  bool modulus_degenerate = false;  ///< the 10-50 % window held < 2 distinct points: modulus 0 is no measurement
   double grip_imbalance_at_peak = 0.0;  ///< |F_bottom - F_top| / mean at the peak (< 0.02: quasi-static)
   /// Where the bonds broke after the peak, as the median height between the grip faces (0 = bottom
   /// grip face, 1 = top): near 0 or 1 means the specimen failed at a grip.

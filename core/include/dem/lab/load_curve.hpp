@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 
 namespace dem::lab {
 
@@ -24,6 +25,21 @@ struct LoadProgress {
   std::size_t broken = 0;
   std::uint64_t step = 0;
 };
+
+/// True when a modulus fit over a window of these abscissae is degenerate (fewer than two points,
+/// or all at the same strain): the slope is then reported as 0 and must be flagged, not used.
+[[nodiscard]] inline bool degenerate_window(std::span<const double> x) {
+  if (x.size() < 2) return true;
+  for (const double v : x)
+    if (v != x.front()) return false;
+  return true;
+}
+
+/// The warning for a degenerate modulus window of `points` curve points.
+[[nodiscard]] inline std::string degenerate_window_warning(std::size_t points) {
+  return "Young's modulus undefined (reported as 0): " + std::to_string(points) +
+         " distinct curve points in the 10-50 % of peak window, need >= 2 (lower the loading rate or sample more often)";
+}
 
 /// Least-squares slope of y on x (0 for fewer than two points or constant x).
 [[nodiscard]] inline double least_squares_slope(std::span<const double> x, std::span<const double> y) {

@@ -56,6 +56,7 @@ struct UniaxialResult {
   double strain_at_peak = 0.0;
   double young_modulus_pa = 0.0;  ///< least-squares slope between 10 % and 50 % of the peak
   double poisson_ratio = 0.0;     ///< lateral / axial strain slope over the same window
+  bool modulus_degenerate = false;  ///< the 10-50 % window held < 2 distinct points: modulus 0 is no measurement
   double platen_imbalance_at_peak = 0.0;  ///< |F_top - F_bottom| / mean: quasi-static check (< 0.02 good)
   std::size_t particles = 0, bonds = 0, broken_tension = 0, broken_shear = 0;
   std::uint64_t steps = 0;        ///< loading steps (after the relaxation)
