@@ -2,6 +2,8 @@
 /// demcal: a thin shell over the libraries. Exit codes: 0 ok, 1 internal error, 2 bad input,
 /// 3 numerical failure of a run (docs/bad_inputs.md). Out of memory, a full disk or a thread that
 /// cannot start is exit 1 with what was exhausted.
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <new>
 #include <system_error>
@@ -33,8 +35,11 @@ int main(int argc, char** argv) {
     std::cerr << "run failed: " << e.what() << '\n';
     return 3;
   } catch (const dem::ResourceError& e) {
-    std::cerr << "resource error: " << e.what() << '\n';
-    return 1;
+    std::cerr << "resource error: " << e.what() << std::endl;
+    // A file that failed to write (disk full) stays half-open inside HDF5 1.10, whose exit handler
+    // then crashes closing it: leave without exit handlers (the temporaries are already removed).
+    std::fflush(stdout);
+    std::_Exit(1);
   } catch (const std::bad_alloc&) {
     std::cerr << "resource error: out of memory (a smaller --target-particles/--resolution or fewer --threads "
                  "needs less; docs/bad_inputs.md)\n";

@@ -107,7 +107,7 @@ TEST(BadInputs, CsvValuesRangeCheckedWithFileLineField) {
            {"fc_mpa", "1e308"}, {"pb_strength_mpa", "1e308"}, {"density_kg_m3", "1e-300"}, {"density_kg_m3", "1e308"},
            {"fc_mpa", "1e-320"}}) {
     demcal::test::write_file(d / "t.csv", with_cell(col, v));
-    for (const char* cmd : {"estimator fit --csv t.csv", "estimator discover --csv t.csv --permutations 10"}) {
+    for (const char* cmd : {"estimator fit t.csv", "estimator discover t.csv"}) {
       const CliRun r = demcal_in(d, cmd);
       expect_refused(r, 2, "t.csv:2: field '" + col + "'");
     }
@@ -119,19 +119,19 @@ TEST(BadInputs, CsvValuesRangeCheckedWithFileLineField) {
 TEST(BadInputs, CsvShapeProblemsGetClearMessages) {
   const auto d = dir_for("csvshape");
   fs::create_directories(d / "folder.csv");
-  expect_refused(demcal_in(d, "estimator fit --csv folder.csv"), 2, "is a directory");
+  expect_refused(demcal_in(d, "estimator fit folder.csv"), 2, "is a directory");
   std::string text = demcal::test::slurp(bundled_csv());
   std::string semi = text;
   for (char& c : semi)
     if (c == ',') c = ';';
   demcal::test::write_file(d / "semi.csv", semi);
-  expect_refused(demcal_in(d, "estimator fit --csv semi.csv"), 2, "semicolon-separated");
+  expect_refused(demcal_in(d, "estimator fit semi.csv"), 2, "semicolon-separated");
   // CR-only line endings are read as lines: the same fit as the LF file.
   std::string cr = text;
   for (char& c : cr)
     if (c == '\n') c = '\r';
   demcal::test::write_file(d / "cr.csv", cr);
-  const CliRun a = demcal_in(d, "estimator fit --csv cr.csv --json");
+  const CliRun a = demcal_in(d, "estimator fit cr.csv --json");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const CliRun b = demcal_in(d, "estimator fit --json");
   ASSERT_EQ(b.exit_code, 0) << b.err;
@@ -141,7 +141,7 @@ TEST(BadInputs, CsvShapeProblemsGetClearMessages) {
   // A mix name with a NUL byte.
   std::string nul = with_cell("name", std::string("Gravel") + '\0' + "A");
   std::ofstream(d / "nul.csv", std::ios::binary) << nul;
-  expect_refused(demcal_in(d, "estimator fit --csv nul.csv"), 2, "NUL");
+  expect_refused(demcal_in(d, "estimator fit nul.csv"), 2, "NUL");
 }
 
 TEST(BadInputs, PlotDirThatIsAFileIsAnInputError) {

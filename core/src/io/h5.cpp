@@ -126,6 +126,7 @@ void Handle::close() {
 }
 
 Handle create_file(const std::filesystem::path& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the error stack is per thread (thread-safe HDF5)
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   // The folder was checked by AtomicPath: a failure here is the disk's (full, quota, I/O error).
   if (id < 0) throw ResourceError(path.string() + ": cannot create HDF5 file (disk full or folder not writable?)");
@@ -138,6 +139,7 @@ void flush_file(const Handle& file, const std::filesystem::path& path) {
 }
 
 Handle open_file(const std::filesystem::path& path, bool writable) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the error stack is per thread (thread-safe HDF5)
   const hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw InputError(path.string() + ": cannot open HDF5 file (missing or not HDF5)");
   return {id, Handle::Kind::File};
