@@ -308,27 +308,22 @@ LooResult leave_one_out(const BoundModel& model, const Dataset& data, const FitR
       continue;
     }
     const double measured = data.rows[row.row].pb_strength_pa;
+    double predicted = 0.0;
     if (loo.closed_form) {
       // One-step LOO residual r_i / (1 - h_ii), mapped back through the residual's definition.
       const double r = lin.residuals(static_cast<Eigen::Index>(i)) / (1.0 - h[i]);
-      const double predicted = full.residual == ResidualKind::Absolute ? measured + r * dem::units::kMPa : measured * std::exp(r);
-      row.predicted_pa = predicted;
-      row.rel_error = (predicted - measured) / measured;
-      sum += std::abs(*row.rel_error);
-      worst = std::max(worst, std::abs(*row.rel_error));
-      ++defined;
-      loo.rows.push_back(std::move(row));
-      continue;
+      predicted = full.residual == ResidualKind::Absolute ? measured + r * dem::units::kMPa : measured * std::exp(r);
+    } else {
+      FitOptions options;
+      options.residual = full.residual;
+      options.start = full.params;
+      options.fixed = full.fixed;
+      for (const std::size_t r : full.rows)
+        if (r != row.row) options.rows.push_back(r);
+      const FitResult f = fit(model, data, options);
+      if (!f.solver.usable) row.note = "refit unusable: " + f.solver.message;
+      predicted = predict_pa(model, f.params, model.rows[row.row]);
     }
-    FitOptions options;
-    options.residual = full.residual;
-    options.start = full.params;
-    options.fixed = full.fixed;
-    for (const std::size_t r : full.rows)
-      if (r != row.row) options.rows.push_back(r);
-    const FitResult f = fit(model, data, options);
-    if (!f.solver.usable) row.note = "refit unusable: " + f.solver.message;
-    const double predicted = predict_pa(model, f.params, model.rows[row.row]);
     row.predicted_pa = predicted;
     row.rel_error = (predicted - measured) / measured;
     sum += std::abs(*row.rel_error);

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Deterministic mutation fuzzer for demcal's input readers (issue 11): the CSV reader (mix table and
 // estimator dataset), the TOML simulation config and the HDF5 history and packing readers. Each seed
-// of the corpus is mutated `--iterations` times by a SplitMix64 stream (bit flips, byte edits,
-// chunk deletion/duplication, splices of "hostile" tokens: 1e308, -1, NUL, CR, ';', quotes, huge
-// counts). A reader may accept the input or throw dem::InputError; anything else (another
+// of the corpus is mutated `--iterations` times by a SplitMix64 stream: text seeds by bytes (bit
+// flips, byte edits, chunk deletion/duplication, truncation, splices of "hostile" tokens: 1e308, -1,
+// NUL, CR, ';', quotes, huge counts), HDF5 seeds by structure (see mutate_h5). A reader may accept the input or throw dem::InputError; anything else (another
 // exception, a crash, a sanitizer report) fails, and the input is saved to --crash-dir to become a
 // regression case (tests/fuzz/corpus/<reader>/regress-*). Same corpus and seed: same inputs, so a
 // CI failure is reproducible: `fuzz_readers tests/fuzz/corpus --iterations N --seed S`.
@@ -16,10 +16,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <typeinfo>
 #include <vector>
+
+#include <hdf5.h>
 
 #include "calib/history.hpp"
 #include "dem/config.hpp"
@@ -79,6 +83,102 @@ std::string mutate(std::string s, SplitMix& rng) {
   return s;
 }
 
+// HDF5 seeds are mutated structurally, through the HDF5 API: a dataset or an attribute deleted,
+// replaced by one of another type, length or a hostile value, or the file truncated. Flipping raw
+// bytes inside an HDF5 file instead tests libhdf5's own parser, and 1.10 hangs in H5HG_read on a
+// corrupt global heap, which no reader above it can prevent (docs/bad_inputs.md).
+struct H5Objects {
+  std::vector<std::string> datasets;
+  std::vector<std::pair<std::string, std::string>> attributes;  // (object path, name)
+};
+
+herr_t collect_attr(hid_t, const char* name, const H5A_info_t*, void* op) {
+  auto* ctx = static_cast<std::pair<H5Objects*, std::string>*>(op);
+  ctx->first->attributes.emplace_back(ctx->second, name);
+  return 0;
+}
+
+herr_t collect(hid_t obj, const char* name, const H5O_info_t* info, void* op) {
+  auto* objs = static_cast<H5Objects*>(op);
+  const std::string path = std::string(name) == "." ? "/" : std::string("/") + name;
+  if (info->type == H5O_TYPE_DATASET) objs->datasets.push_back(path);
+  std::pair<H5Objects*, std::string> ctx{objs, path};
+  const hid_t o = H5Oopen(obj, name, H5P_DEFAULT);
+  if (o >= 0) {
+    hsize_t idx = 0;
+    H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, &ctx);
+    H5Oclose(o);
+  }
+  return 0;
+}
+
+const double kHostile[] = {std::numeric_limits<double>::quiet_NaN(), -1.0, 0.0, 1e308, -1e308, 1e-320,
+                           std::numeric_limits<double>::infinity(), 3.0e9};
+
+void write_doubles(hid_t loc, const std::string& name, std::size_t n, SplitMix& rng, bool attribute) {
+  std::vector<double> v(n);
+  for (auto& x : v) x = kHostile[rng.below(std::size(kHostile))];
+  const hsize_t dims[1] = {n};
+  const hid_t space = n == 1 && rng.below(2) ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, dims, nullptr);
+  const hid_t id = attribute ? H5Acreate2(loc, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT)
+                             : H5Dcreate2(loc, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (id >= 0 && n > 0) {
+    if (attribute) H5Awrite(id, H5T_NATIVE_DOUBLE, v.data());
+    else H5Dwrite(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  }
+  if (id >= 0) attribute ? H5Aclose(id) : H5Dclose(id);
+  H5Sclose(space);
+}
+
+void write_string_attr(hid_t loc, const std::string& name, const std::string& value) {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(loc, name.c_str(), t, space, H5P_DEFAULT, H5P_DEFAULT);
+  const char* p = value.c_str();
+  if (a >= 0) {
+    H5Awrite(a, t, &p);
+    H5Aclose(a);
+  }
+  H5Sclose(space);
+  H5Tclose(t);
+}
+
+// Writes a structurally mutated copy of the HDF5 seed `seed` to `out`.
+void mutate_h5(const fs::path& seed, const fs::path& out, SplitMix& rng) {
+  fs::copy_file(seed, out, fs::copy_options::overwrite_existing);
+  if (rng.below(8) == 0) {  // a truncated copy (an interrupted transfer)
+    fs::resize_file(out, rng.below(static_cast<std::size_t>(fs::file_size(out))));
+    return;
+  }
+  const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (f < 0) return;
+  H5Objects objs;
+  H5Ovisit(f, H5_INDEX_NAME, H5_ITER_INC, collect, &objs);
+  const std::size_t edits = 1 + rng.below(3);
+  for (std::size_t e = 0; e < edits; ++e) {
+    const bool on_attr = rng.below(2) == 0 || objs.datasets.empty();
+    if (on_attr && !objs.attributes.empty()) {
+      const auto& [obj, name] = objs.attributes[rng.below(objs.attributes.size())];
+      const hid_t o = H5Oopen(f, obj.c_str(), H5P_DEFAULT);
+      if (o < 0) continue;
+      H5Adelete(o, name.c_str());
+      switch (rng.below(4)) {
+        case 0: break;  // deleted
+        case 1: write_doubles(o, name, 1, rng, true); break;
+        case 2: write_string_attr(o, name, kTokens[rng.below(kTokens.size())] + "x"); break;
+        default: write_doubles(o, name, 1 + rng.below(4), rng, true); break;
+      }
+      H5Oclose(o);
+    } else if (!objs.datasets.empty()) {
+      const std::string path = objs.datasets[rng.below(objs.datasets.size())];
+      H5Ldelete(f, path.c_str(), H5P_DEFAULT);
+      if (rng.below(3) != 0) write_doubles(f, path, rng.below(6), rng, false);
+    }
+  }
+  H5Fclose(f);
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
@@ -103,10 +203,8 @@ std::string feed(const std::string& reader, const std::string& input, const fs::
     } else if (reader == "toml") {
       (void)dem::parse_simulation_config(input, scratch / "fuzz.toml");
     } else if (reader == "history") {
-      spit(scratch / "fuzz.h5", input);
-      (void)calib::load_history(scratch / "fuzz.h5");
+      (void)calib::load_history(scratch / "fuzz.h5");  // written by mutate_h5
     } else if (reader == "packing") {
-      spit(scratch / "fuzz.h5", input);
       (void)dem::io::load_packing(scratch / "fuzz.h5");
     }
   } catch (const dem::InputError&) {
@@ -120,6 +218,7 @@ std::string feed(const std::string& reader, const std::string& input, const fs::
 }  // namespace
 
 int main(int argc, char** argv) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (argc < 2) {
     std::cerr << "usage: fuzz_readers CORPUS_DIR [--iterations N] [--seed S] [--seconds T] [--crash-dir D]\n";
     return 2;
@@ -148,8 +247,16 @@ int main(int argc, char** argv) {
     for (const auto& seed_file : seeds) {
       const std::string original = slurp(seed_file);
       SplitMix rng{seed ^ std::hash<std::string>{}(seed_file.filename().string())};
+      const bool h5 = std::string(reader) == "history" || std::string(reader) == "packing";
       for (std::size_t it = 0; it <= iterations; ++it) {
-        const std::string input = it == 0 ? original : mutate(original, rng);
+        std::string input;
+        if (h5) {
+          if (it == 0) fs::copy_file(seed_file, scratch / "fuzz.h5", fs::copy_options::overwrite_existing);
+          else mutate_h5(seed_file, scratch / "fuzz.h5", rng);
+          input = slurp(scratch / "fuzz.h5");
+        } else {
+          input = it == 0 ? original : mutate(original, rng);
+        }
         ++runs;
         if (const auto why = feed(reader, input, scratch); !why.empty()) {
           ++failures;
