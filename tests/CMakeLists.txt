@@ -66,5 +66,5 @@ endif()
 # bounded: a fixed number of mutations per seed and at most 45 s.
 add_executable(fuzz_readers fuzz/readers_fuzz.cpp)
 target_link_libraries(fuzz_readers PRIVATE dem::calib dem::estimator demcal_warnings)
-add_test(NAME fuzz.readers COMMAND fuzz_readers ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus --iterations 150 --seconds 45)
+add_test(NAME fuzz.readers COMMAND fuzz_readers ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus --iterations 600 --seconds 45)
 set_tests_properties(fuzz.readers PROPERTIES LABELS fast TIMEOUT 120)

@@ -15,12 +15,14 @@
 namespace dem::resources {
 namespace {
 
-// Measured peak resident memory per particle of `demcal simulate` (genesis + uniaxial test: particles,
-// neighbour list, ~6 bonds each, the load curve): see docs/bad_inputs.md for the runs. The fixed part
-// is the process itself (libraries, HDF5, the mix table).
+// Peak resident memory of `demcal simulate` (genesis + uniaxial test: particles, neighbour list, ~6
+// bonds each, the load curve). Measured: 21 MB at 2,000 particles, of which ~15 MB is the process
+// itself; 6 kB per particle is a deliberately high bound (about twice what that run implies), so a
+// refusal is never for a run that would have fitted. docs/bad_inputs.md.
 constexpr double kBytesPerParticle = 6.0e3;
 constexpr double kFixedBytes = 64.0e6;
-// Wall time of one thread: steps grow as N^(1/3) (dt ~ particle size), work per step as N.
+// CPU time of one thread: steps grow as N^(1/3) (dt ~ particle size), work per step as N; 12 s of
+// CPU measured for the 2,000-particle Gravel A cube (4e-4 x 2000^(4/3) = 10 s).
 constexpr double kSecondsPerParticle43 = 4.0e-4;
 
 std::uint64_t read_u64(const std::filesystem::path& p) {

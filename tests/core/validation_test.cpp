@@ -15,6 +15,7 @@
 #include "dem/error.hpp"
 #include "dem/file_lock.hpp"
 #include "dem/io/h5.hpp"
+#include "dem/io/packing_io.hpp"
 #include "dem/lab/load_curve.hpp"
 #include "dem/mix.hpp"
 #include "dem/resources.hpp"
@@ -205,4 +206,27 @@ TEST(StaleTemporaries, RemovedWhenTheirWriterIsGone) {
   EXPECT_FALSE(fs::exists(dead));
   EXPECT_TRUE(fs::exists(alive));  // its writer is still running
   EXPECT_TRUE(fs::exists(other));  // not ours
+}
+
+// Found by fuzz_readers: an attribute with three values where the reader expects one made H5Aread
+// write past a single double (a segfault in load_packing); now an InputError naming it.
+TEST(FuzzRegression, MultiValuedAttributeInAPackingIsRefused) {
+  const auto d = scratch("fuzzattr");
+  const auto file = d / "p.h5";
+  fs::copy_file(fs::path(DEMCAL_SOURCE_DIR) / "tests/fuzz/corpus/packing/standin_packing.h5", file);
+  (void)dem::io::load_packing(file);  // the seed itself reads
+  {
+    dem::h5::Handle f = dem::h5::open_file(file, true);
+    H5Adelete(f.id(), "width_m");
+    const double three[3] = {1e308, -1.0, 0.0};
+    const hsize_t dims[1] = {3};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t a = H5Acreate2(f.id(), "width_m", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, three);
+    H5Aclose(a);
+    H5Sclose(space);
+  }
+  const auto msg = input_error([&] { (void)dem::io::load_packing(file); });
+  EXPECT_NE(msg.find("width_m"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("single-valued"), std::string::npos) << msg;
 }

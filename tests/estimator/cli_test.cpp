@@ -84,7 +84,7 @@ TEST(EstimatorCli, BadInputGivesFileLineColumnAndExitCode2) {
       {"missing.csv", "name,aggregate,grading,density_kg_m3,pb_strength_mpa\nm,gravel,A,2300,24\n",
        "missing.csv:1: missing required column 'fc_mpa'"},
       {"nonnumeric.csv", header + "m,gravel,A,2300,strong,24\n", "nonnumeric.csv:2: field 'fc_mpa': 'strong' is not a number"},
-      {"negative.csv", header + "m,gravel,A,-2300,30,24\n", "negative.csv:2: field 'density_kg_m3': value -2300 must be > 0"},
+      {"negative.csv", header + "m,gravel,A,-2300,30,24\n", "negative.csv:2: field 'density_kg_m3': value -2300 outside [1, 30000] kg/m^3"},
       {"aggregate.csv", header + "m,granite,A,2300,30,24\n", "aggregate.csv:2: field 'aggregate': unknown aggregate 'granite'"},
       {"grading.csv", header + "m,gravel,Z,2300,30,24\n", "grading.csv:2: field 'grading': unknown grading 'Z'"},
       {"empty.csv", "", "empty.csv: empty file"},

@@ -67,7 +67,7 @@ TEST(EstimatorDataset, NonPositiveValues) {
   for (const std::string row : {"m,gravel,A,0,30,24\n", "m,gravel,A,2300,-3,24\n", "m,gravel,A,2300,30,0\n"}) {
     const auto msg = error_of(kHeader + row);
     EXPECT_NE(msg.find("lab.csv:2: field '"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("must be > 0"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("outside ["), std::string::npos) << msg;  // the physical range (dem/validate.hpp)
   }
   EXPECT_NE(error_of(kHeader + "m,gravel,A,2300,,24\n").find("empty value"), std::string::npos);
 }

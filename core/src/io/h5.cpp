@@ -66,6 +66,19 @@ Handle open_attr(hid_t loc, const std::string& name) {
           Handle::Kind::Attribute};
 }
 
+// A scalar attribute of the expected type class: H5Aread writes every element of the attribute, so
+// a 3-element attribute read into one double would overwrite the stack (found by fuzz_readers).
+Handle open_scalar_attr(hid_t loc, const std::string& name, H5T_class_t expected) {
+  Handle a = open_attr(loc, name);
+  Handle space{H5Aget_space(a.id()), Handle::Kind::Dataspace};
+  if (space.id() < 0 || H5Sget_simple_extent_npoints(space.id()) != 1) fail(loc, name, "expected a single-valued attribute");
+  Handle type{H5Aget_type(a.id()), Handle::Kind::Datatype};
+  const H5T_class_t cls = type.id() < 0 ? H5T_NO_CLASS : H5Tget_class(type.id());
+  const bool numeric = cls == H5T_INTEGER || cls == H5T_FLOAT;
+  if (expected == H5T_STRING ? cls != H5T_STRING : !numeric) fail(loc, name, expected == H5T_STRING ? "expected a string attribute" : "expected a numeric attribute");
+  return a;
+}
+
 void write_attr_raw(hid_t loc, const std::string& name, hid_t type, const void* data) {
   if (H5Aexists(loc, name.c_str()) > 0) H5Adelete(loc, name.c_str());
   Handle space = scalar_space();
@@ -172,21 +185,21 @@ void write_attr(hid_t loc, const std::string& name, const std::string& value) {
 bool has_attr(hid_t loc, const std::string& name) { return H5Aexists(loc, name.c_str()) > 0; }
 
 double read_attr_double(hid_t loc, const std::string& name) {
-  Handle a = open_attr(loc, name);
+  Handle a = open_scalar_attr(loc, name, H5T_FLOAT);
   double v = 0;
   check(H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v), loc, name, "cannot read attribute", 0);
   return v;
 }
 
 std::int64_t read_attr_int(hid_t loc, const std::string& name) {
-  Handle a = open_attr(loc, name);
+  Handle a = open_scalar_attr(loc, name, H5T_INTEGER);
   std::int64_t v = 0;
   check(H5Aread(a.id(), H5T_NATIVE_INT64, &v), loc, name, "cannot read attribute", 0);
   return v;
 }
 
 std::string read_attr_string(hid_t loc, const std::string& name) {
-  Handle a = open_attr(loc, name);
+  Handle a = open_scalar_attr(loc, name, H5T_STRING);
   Handle t = string_type();
   char* p = nullptr;
   check(H5Aread(a.id(), t.id(), &p), loc, name, "cannot read attribute", 0);
@@ -255,7 +268,8 @@ std::vector<double> read_matrix(hid_t loc, const std::string& name, std::size_t&
 std::vector<std::string> read_strings(hid_t loc, const std::string& name) {
   std::vector<hsize_t> dims;
   Handle d = open_dataset(loc, name, dims);
-  const hsize_t n = dims.empty() ? 0 : dims[0];
+  hsize_t n = dims.empty() ? 0 : 1;  // every element: a 2-D string dataset would overrun a dims[0] buffer
+  for (auto x : dims) n *= x;
   std::vector<char*> ptrs(n, nullptr);
   Handle t = string_type();
   if (n > 0) check(H5Dread(d.id(), t.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), loc, name, "cannot read", 0);
