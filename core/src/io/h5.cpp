@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "dem/io/h5.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdlib>
+#include <mutex>
+#include <set>
 #include <cstdio>
 #include <fstream>
 #include <system_error>
@@ -28,8 +33,14 @@ std::string object_name(hid_t loc, const std::string& name) {
   return std::string(fbuf) + ":" + path + name;
 }
 
+// Reading is about the input (a missing or malformed file: exit 2); a failed create or write is the
+// machine's (disk full, quota, I/O error: exit 1).
 [[noreturn]] void fail(hid_t loc, const std::string& name, const char* what) {
-  throw InputError("HDF5: " + std::string(what) + " " + object_name(loc, name));
+  const std::string msg = "HDF5: " + std::string(what) + " " + object_name(loc, name);
+  const std::string_view w(what);
+  if (w.starts_with("cannot create") || w.starts_with("cannot write"))
+    throw ResourceError(msg + " (disk full or not writable?)");
+  throw InputError(msg);
 }
 
 hid_t check(hid_t id, hid_t loc, const std::string& name, const char* what) {
@@ -53,6 +64,19 @@ Handle string_type() {
 Handle open_attr(hid_t loc, const std::string& name) {
   return {check(H5Aopen(loc, name.c_str(), H5P_DEFAULT), loc, name, "cannot open attribute"),
           Handle::Kind::Attribute};
+}
+
+// A scalar attribute of the expected type class: H5Aread writes every element of the attribute, so
+// a 3-element attribute read into one double would overwrite the stack (found by fuzz_readers).
+Handle open_scalar_attr(hid_t loc, const std::string& name, H5T_class_t expected) {
+  Handle a = open_attr(loc, name);
+  Handle space{H5Aget_space(a.id()), Handle::Kind::Dataspace};
+  if (space.id() < 0 || H5Sget_simple_extent_npoints(space.id()) != 1) fail(loc, name, "expected a single-valued attribute");
+  Handle type{H5Aget_type(a.id()), Handle::Kind::Datatype};
+  const H5T_class_t cls = type.id() < 0 ? H5T_NO_CLASS : H5Tget_class(type.id());
+  const bool numeric = cls == H5T_INTEGER || cls == H5T_FLOAT;
+  if (expected == H5T_STRING ? cls != H5T_STRING : !numeric) fail(loc, name, expected == H5T_STRING ? "expected a string attribute" : "expected a numeric attribute");
+  return a;
 }
 
 void write_attr_raw(hid_t loc, const std::string& name, hid_t type, const void* data) {
@@ -115,12 +139,20 @@ void Handle::close() {
 }
 
 Handle create_file(const std::filesystem::path& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the error stack is per thread (thread-safe HDF5)
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (id < 0) throw InputError(path.string() + ": cannot create HDF5 file (is the folder writable?)");
+  // The folder was checked by AtomicPath: a failure here is the disk's (full, quota, I/O error).
+  if (id < 0) throw ResourceError(path.string() + ": cannot create HDF5 file (disk full or folder not writable?)");
   return {id, Handle::Kind::File};
 }
 
+void flush_file(const Handle& file, const std::filesystem::path& path) {
+  if (H5Fflush(file.id(), H5F_SCOPE_LOCAL) < 0)
+    throw ResourceError(path.string() + ": cannot write HDF5 file to disk (disk full or I/O error?)");
+}
+
 Handle open_file(const std::filesystem::path& path, bool writable) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the error stack is per thread (thread-safe HDF5)
   const hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw InputError(path.string() + ": cannot open HDF5 file (missing or not HDF5)");
   return {id, Handle::Kind::File};
@@ -153,21 +185,21 @@ void write_attr(hid_t loc, const std::string& name, const std::string& value) {
 bool has_attr(hid_t loc, const std::string& name) { return H5Aexists(loc, name.c_str()) > 0; }
 
 double read_attr_double(hid_t loc, const std::string& name) {
-  Handle a = open_attr(loc, name);
+  Handle a = open_scalar_attr(loc, name, H5T_FLOAT);
   double v = 0;
   check(H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v), loc, name, "cannot read attribute", 0);
   return v;
 }
 
 std::int64_t read_attr_int(hid_t loc, const std::string& name) {
-  Handle a = open_attr(loc, name);
+  Handle a = open_scalar_attr(loc, name, H5T_INTEGER);
   std::int64_t v = 0;
   check(H5Aread(a.id(), H5T_NATIVE_INT64, &v), loc, name, "cannot read attribute", 0);
   return v;
 }
 
 std::string read_attr_string(hid_t loc, const std::string& name) {
-  Handle a = open_attr(loc, name);
+  Handle a = open_scalar_attr(loc, name, H5T_STRING);
   Handle t = string_type();
   char* p = nullptr;
   check(H5Aread(a.id(), t.id(), &p), loc, name, "cannot read attribute", 0);
@@ -236,7 +268,8 @@ std::vector<double> read_matrix(hid_t loc, const std::string& name, std::size_t&
 std::vector<std::string> read_strings(hid_t loc, const std::string& name) {
   std::vector<hsize_t> dims;
   Handle d = open_dataset(loc, name, dims);
-  const hsize_t n = dims.empty() ? 0 : dims[0];
+  hsize_t n = dims.empty() ? 0 : 1;  // every element: a 2-D string dataset would overrun a dims[0] buffer
+  for (auto x : dims) n *= x;
   std::vector<char*> ptrs(n, nullptr);
   Handle t = string_type();
   if (n > 0) check(H5Dread(d.id(), t.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), loc, name, "cannot read", 0);
@@ -248,6 +281,20 @@ std::vector<std::string> read_strings(hid_t loc, const std::string& name) {
   return out;
 }
 
+void remove_stale_temporaries(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir.empty() ? "." : dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto at = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + at + 5, &end, 10);
+    if (pid <= 0 || end == nullptr || *end != '-') continue;  // not ".<file>.tmp-<pid>-<n>"
+    if (pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) std::filesystem::remove(e.path(), ec);
+  }
+}
+
 AtomicPath::AtomicPath(std::filesystem::path target) : target_(std::move(target)) {
   static std::atomic<unsigned> counter{0};
   const auto dir = target_.has_parent_path() ? target_.parent_path() : std::filesystem::path(".");
@@ -256,6 +303,13 @@ AtomicPath::AtomicPath(std::filesystem::path target) : target_(std::move(target)
     throw InputError(target_.string() + ": output folder '" + dir.string() + "' does not exist");
   if (std::filesystem::is_directory(target_, ec))
     throw InputError(target_.string() + ": output path is a folder");
+  {
+    // Once per folder and process: the temporaries of writers that were killed (their pid is gone).
+    static std::mutex mutex;
+    static std::set<std::filesystem::path> cleaned;
+    const std::lock_guard lock(mutex);
+    if (cleaned.insert(std::filesystem::absolute(dir, ec)).second) remove_stale_temporaries(dir);
+  }
   tmp_ = dir / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
                 std::to_string(counter++));
   {
@@ -275,7 +329,7 @@ AtomicPath::~AtomicPath() {
 void AtomicPath::commit() {
   std::error_code ec;
   std::filesystem::rename(tmp_, target_, ec);
-  if (ec) throw InputError(target_.string() + ": cannot move finished output into place: " + ec.message());
+  if (ec) throw ResourceError(target_.string() + ": cannot move finished output into place: " + ec.message());
   committed_ = true;
 }
 
