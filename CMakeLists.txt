@@ -15,6 +15,10 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(DEMCAL_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
+option(DEMCAL_BUILD_PYTHON "Build the Python module demcal (pybind11, system Python)" ON)
+# Position-independent code everywhere: the static libraries are linked into the Python module
+# (a shared object) and into a user's own programs (cmake --install, find_package(demcal)).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(CTest)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -41,6 +45,10 @@ add_subdirectory(core)
 add_subdirectory(estimator)
 add_subdirectory(calib)
 add_subdirectory(cli)
+if(DEMCAL_BUILD_PYTHON)
+  add_subdirectory(cli/python)
+endif()
+include(cmake/install.cmake)
 if(BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -20,7 +20,7 @@ add_library(demcal_calib
   src/study/convergence.cpp
 )
 add_library(dem::calib ALIAS demcal_calib)
-target_include_directories(demcal_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(demcal_calib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(demcal_calib
   PUBLIC dem::core dem::io dem::estimator
   PRIVATE dem::plot NLopt::nlopt Eigen3::Eigen nlohmann_json::nlohmann_json demcal_warnings)

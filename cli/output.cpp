@@ -3,6 +3,7 @@
 
 #include "dem/lab/measurement.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -13,7 +14,25 @@
 
 namespace demcal::cli {
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+namespace {
+thread_local OutputCapture* active_capture = nullptr;
+}
+
+OutputCapture::OutputCapture() { active_capture = this; }
+OutputCapture::~OutputCapture() { active_capture = nullptr; }
+bool capturing() { return active_capture != nullptr; }
+
+void emit_array(std::string name, std::vector<double> data, std::vector<std::size_t> shape) {
+  if (active_capture) active_capture->arrays.emplace_back(std::move(name), CapturedArray{std::move(data), std::move(shape)});
+}
+
+void print_json(const nlohmann::json& j) {
+  if (active_capture) {
+    active_capture->json = j;
+    return;
+  }
+  std::cout << j.dump(2) << std::endl;
+}
 
 void write_text_file(const std::filesystem::path& path, const std::string& text) {
   dem::h5::AtomicPath out(path);
@@ -26,19 +45,28 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
   out.commit();
 }
 
+namespace {
+// Characters on screen of UTF-8 text (continuation bytes do not count), e.g. 1 for an en dash.
+std::size_t display_width(const std::string& s) {
+  std::size_t n = 0;
+  for (const unsigned char c : s) n += (c & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+}  // namespace
+
 std::string TextTable::render() const {
   std::vector<std::size_t> w(header.size(), 0);
-  for (std::size_t c = 0; c < header.size(); ++c) w[c] = header[c].size();
+  for (std::size_t c = 0; c < header.size(); ++c) w[c] = display_width(header[c]);
   for (const auto& r : rows)
-    for (std::size_t c = 0; c < r.size() && c < w.size(); ++c) w[c] = std::max(w[c], r[c].size());
+    for (std::size_t c = 0; c < r.size() && c < w.size(); ++c) w[c] = std::max(w[c], display_width(r[c]));
   std::ostringstream os;
   auto line = [&](const std::vector<std::string>& r) {
     for (std::size_t c = 0; c < w.size(); ++c) {
       const std::string& s = c < r.size() ? r[c] : std::string();
       if (c == 0) {
-        os << s << std::string(w[c] - s.size(), ' ');
+        os << s << std::string(w[c] - display_width(s), ' ');
       } else {
-        os << "  " << std::string(w[c] - s.size(), ' ') << s;
+        os << "  " << std::string(w[c] - display_width(s), ' ') << s;
       }
     }
     os << '\n';
@@ -55,6 +83,18 @@ std::string fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
   return buf;
+}
+
+std::string count_of(std::size_t count, const std::string& noun, const std::string& plural) {
+  return std::to_string(count) + " " + (count == 1 ? noun : plural.empty() ? noun + "s" : plural);
+}
+
+std::string sdev_text(double v, std::size_t samples, int digits) {
+  return samples < 2 || !std::isfinite(v) ? std::string("\u2013") : fixed(v, digits);
+}
+
+nlohmann::json sdev_json(double v, std::size_t samples) {
+  return samples < 2 || !std::isfinite(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
 }
 
 // Measurement-sphere profile as JSON (MPa, mm), tension positive.

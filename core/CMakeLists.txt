@@ -5,7 +5,7 @@ add_library(demcal_util
   src/mix.cpp
 )
 add_library(dem::util ALIAS demcal_util)
-target_include_directories(demcal_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(demcal_util PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_definitions(demcal_util PRIVATE DEMCAL_DATA_DIR="${CMAKE_SOURCE_DIR}/datasets")
 target_link_libraries(demcal_util PRIVATE demcal_warnings)
 
@@ -18,8 +18,8 @@ add_library(demcal_io
   src/io/bending_h5.cpp
 )
 add_library(dem::io ALIAS demcal_io)
-target_include_directories(demcal_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${HDF5_INCLUDE_DIRS})
-target_link_libraries(demcal_io PUBLIC demcal_util demcal_core ${HDF5_C_LIBRARIES} PRIVATE demcal_warnings)
+target_include_directories(demcal_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(demcal_io PUBLIC demcal_util demcal_core HDF5::HDF5 PRIVATE demcal_warnings)
 target_compile_definitions(demcal_io PRIVATE DEMCAL_VERSION="${PROJECT_VERSION}" DEMCAL_GIT_REV="${DEMCAL_GIT_REV}")
 target_compile_definitions(demcal_io PUBLIC ${HDF5_DEFINITIONS})
 
@@ -41,7 +41,7 @@ add_library(demcal_core
   src/config.cpp
 )
 add_library(dem::core ALIAS demcal_core)
-target_include_directories(demcal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(demcal_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus demcal_warnings)
 
 # dem::plot — PNG charts for reports; the only target that links libpng.
@@ -56,5 +56,5 @@ add_library(demcal_plot
   src/plot/ticks.cpp
 )
 add_library(dem::plot ALIAS demcal_plot)
-target_include_directories(demcal_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(demcal_plot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(demcal_plot PUBLIC demcal_util PRIVATE PNG::PNG demcal_warnings)

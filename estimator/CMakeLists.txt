@@ -16,7 +16,7 @@ add_library(demcal_estimator
   src/study.cpp
 )
 add_library(dem::estimator ALIAS demcal_estimator)
-target_include_directories(demcal_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(demcal_estimator PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(demcal_estimator
   PUBLIC dem::util Eigen3::Eigen
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json demcal_warnings)

@@ -49,3 +49,16 @@ if(DEMCAL_BUILD_BENCHMARKS)
   add_executable(bench_step bench/step_bench.cpp)
   target_link_libraries(bench_step PRIVATE dem::core benchmark::benchmark demcal_warnings)
 endif()
+dem_test(cli/interface_cli dem::io nlohmann_json::nlohmann_json)
+
+# The Python module with the system Python (issue 15): unittest, no pytest.
+if(TARGET demcal_python)
+  add_test(NAME python_module COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_demcal.py)
+  add_test(NAME python_grainlearning_example
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/python/grainlearning_style.py --mix "Light N"
+                   --particles 250 --size-mm 50 --seeds 1 --batch 3 --iterations 2 --workers 2
+                   --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/python_example_cache)
+  set_tests_properties(python_module python_grainlearning_example PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DEMCAL_BINARY=$<TARGET_FILE:demcal>")
+  set_tests_properties(python_grainlearning_example PROPERTIES PASS_REGULAR_EXPRESSION "Light N: sigma_pb = [0-9.]+ MPa")
+endif()

@@ -68,7 +68,7 @@ int run_bending_command(BendingRun run) {
                      {"seed", run.seed}};
     if (!r.profile.spheres.empty()) {
       j["profile"] = profile_json(r.profile, "vertical line through midspan (mid-depth), bottom (tension) to top");
-      // seed 004: compressive vs tensile fibre stress at failure, read by the outermost spheres.
+      // Ammeri et al. 2009: compressive vs tensile fibre stress at failure, read by the outermost spheres.
       const double bottom = r.profile.stress.front().stress_pa(0, 0), top = r.profile.stress.back().stress_pa(0, 0);
       j["bottom_sphere_sxx_mpa"] = bottom / 1e6;
       j["top_sphere_sxx_mpa"] = top / 1e6;

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "calib/calibrate.hpp"
+#include "concurrency.hpp"
 #include "dem/error.hpp"
 #include "dem/units.hpp"
 #include "estimator/params_io.hpp"
@@ -28,13 +29,13 @@ struct CalibArgs {
   std::size_t max_evals = 20;
   std::string estimator_params;
   std::string cache_dir;
-  int threads = 0;
+  Concurrency concurrency;
   double standin_delay_s = 0.0;
-  double sdev_fraction = 0.0;     ///< bond strength sdev / mean (seed 001), tensile and cohesion
+  double sdev_fraction = 0.0;     ///< bond strength sdev / mean, tensile and cohesion
   std::uint64_t first_seed = 1;   ///< packing (and bond-draw) seeds first_seed .. first_seed + seeds - 1
 
   void add_to(CLI::App* cmd) {
-    cmd->add_option("--seeds", seeds, "random packings per evaluation (seed 000: 5)")->check(CLI::Range(1, 1000));
+    cmd->add_option("--seeds", seeds, "random packings per evaluation (Gyurko & Nemes 2020: 5)")->check(CLI::Range(1, 1000));
     cmd->add_option("--tol", tol, "relative tolerance on the mean peak stress (default 0.02)");
     cmd->add_option("--resolution", resolution, "coarse|normal|fine: 2,000 / 20,000 / 100,000 particles per 150 mm cube")
         ->check(CLI::IsMember({"coarse", "normal", "fine"}));
@@ -47,11 +48,11 @@ struct CalibArgs {
     cmd->add_option("--max-evals", max_evals, "evaluation budget per calibration (default 20)")->check(CLI::Range(1, 1000));
     cmd->add_option("--estimator-params", estimator_params,
                     "estimator parameters (JSON from `demcal estimator fit --save` or `demcal savings`); default: "
-                    "seed 000 Table 3");
+                    "Gyurko & Nemes Table 3");
     cmd->add_option("--cache-dir", cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
-    cmd->add_option("--threads", threads, "UCS runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
+    concurrency.add_to(cmd);
     cmd->add_option("--sdev-fraction", sdev_fraction,
-                    "bond strength standard deviation / mean, tensile and cohesion (seed 001; default 0)");
+                    "bond strength standard deviation / mean, tensile and cohesion (Nemes & Gyurko, default 0)");
     cmd->add_option("--first-seed", first_seed, "first packing seed: seeds N .. N + K - 1 (default 1)");
     cmd->add_option("--standin-delay-s", standin_delay_s, "seconds per stand-in run (to demonstrate interruption)")
         ->check(CLI::Range(0.0, 60.0));
@@ -85,9 +86,8 @@ struct CalibArgs {
     return o;
   }
 
-  [[nodiscard]] int workers() const {
-    return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  }
+  [[nodiscard]] int workers() const { return concurrency.worker_count(); }
+  [[nodiscard]] int threads_per_run() const { return concurrency.threads_per_run(); }
 };
 
 /// "[label] evaluation 2: sigma_pb 32.400 MPa -> 40.800 MPa (+0.49 %, target ...), 5/5 runs ok, ..."

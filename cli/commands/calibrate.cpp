@@ -12,6 +12,7 @@
 #include "calib/calibrate.hpp"
 #include "calib/executor.hpp"
 #include "calib_args.hpp"
+#include "data_option.hpp"
 #include "dem/io/packing_io.hpp"
 #include "dem/mix.hpp"
 #include "dem/random.hpp"
@@ -114,7 +115,7 @@ int run_calibrate(const CalibrateArgs& a) {
             << o.spec.seeds << " packings per evaluation, " << calib::to_string(o.method) << "; history "
             << o.history.string() << std::endl;
 
-  calib::LocalExecutor executor(a.common.workers());
+  calib::LocalExecutor executor(a.common.workers(), a.common.threads_per_run());
   const calib::CalibrationResult r = calib::calibrate(o, executor);
 
   if (a.json) {
@@ -158,8 +159,8 @@ int run_calibrate(const CalibrateArgs& a) {
     std::cout << r.mix << ": sigma_pb = " << fixed(r.pb_strength_pa / kMPa, 3) << " MPa gives "
               << (std::isfinite(r.simulated_pa) ? fixed(r.simulated_pa / kMPa, 3) + " MPa" : std::string("no usable run"))
               << " against the target " << fixed(r.target_pa / kMPa, 2) << " MPa (" << signed_pct(r.rel_error) << ")\n"
-              << (r.converged ? "converged" : "NOT converged: " + r.message) << " after " << r.evaluations
-              << " evaluations (" << r.ucs_runs << " UCS runs; " << r.new_evaluations << " run now, "
+              << (r.converged ? "converged" : "NOT converged: " + r.message) << " after " << count_of(r.evaluations, "evaluation")
+              << " (" << count_of(r.ucs_runs, "UCS run") << "; " << r.new_evaluations << " run now, "
               << r.replayed_evaluations << " from the history), start " << calib::to_string(r.start) << " = "
               << fixed(r.start_pb_strength_pa / kMPa, 3) << " MPa\n"
               << "wall time " << fixed(r.wall_seconds, 1) << " s; packings generated " << r.packings_generated << " ("
@@ -176,7 +177,7 @@ void add_calibrate_command(CLI::App& app, CommandContext& ctx) {
   auto a = std::make_shared<CalibrateArgs>();
   auto* cmd = app.add_subcommand("calibrate", "Calibrate one mix's mean parallel-bond strength against its strength");
   cmd->add_option("--mix", a->mix, "mix name, e.g. \"Crushed A\"")->required();
-  cmd->add_option("--csv", a->csv, "mix table (default: bundled datasets/no_fines_concrete.csv)");
+  add_data_option(cmd, a->csv, "mix table CSV (default: bundled datasets/no_fines_concrete.csv)", DataAlias::CsvFlag);
   auto* target = cmd->add_option("--target-mpa", a->target_mpa, "target mean compressive strength (default: the mix's fc)");
   cmd->add_option("--start", a->start, "estimator (default), cold (a random pick) or a bond strength in MPa");
   cmd->add_option("--cold-seed", a->cold_seed, "which random pick for --start cold (default 1)");

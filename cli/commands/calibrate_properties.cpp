@@ -11,6 +11,8 @@
 
 #include "../commands.hpp"
 #include "../output.hpp"
+#include "concurrency.hpp"
+#include "data_option.hpp"
 #include "calib/executor.hpp"
 #include "calib/properties.hpp"
 #include "dem/error.hpp"
@@ -34,7 +36,7 @@ struct PropertyArgs {
   double particles = 0, size_mm = 150;
   std::size_t seeds = 3, max_evals = 12;
   std::uint64_t first_seed = 1;
-  int threads = 0;
+  Concurrency concurrency;
   std::string cache_dir;
   bool json = false;
   std::string command_line;
@@ -96,7 +98,7 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
   t.strength_tolerance = a.strength_tol;
   o.max_evaluations = a.max_evals;
   // Start micro-parameters: the defaults (README "Default micro-parameters"), the flags, and the
-  // bond strength from the estimator (seed 000 Table 3) at the target UCS (or the mix's fc).
+  // bond strength from the estimator (Gyurko & Nemes Table 3) at the target UCS (or the mix's fc).
   dem::MaterialParams& m = s.material;
   if (given("--start-modulus-gpa")) m = calib::set_parameter(m, calib::MicroParameter::Modulus, positive(a.start_modulus_gpa, "--start-modulus-gpa") * kGPa);
   if (given("--start-stiffness-ratio"))
@@ -145,7 +147,7 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
     std::cerr << ", " << e.ok_runs << "/" << e.runs << " runs ok, " << fixed(e.wall_seconds, 1) << " s"
               << (e.within_tolerance ? "  within tolerance" : "") << std::endl;
   };
-  calib::LocalExecutor executor(a.threads > 0 ? a.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  calib::LocalExecutor executor(a.concurrency.worker_count(), a.concurrency.threads_per_run());
   const calib::PropertyCalibrationResult r = calib::calibrate_properties(o, executor);
   if (!a.h5.empty()) calib::write_properties_h5(a.h5, r, a.command_line);
 
@@ -231,7 +233,7 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
   auto* cmd = app.add_subcommand("calibrate-properties",
                                  "Calibrate E_bar, kn/ks to E, nu (stiffness first), then sigma_c, c to UCS and tensile strength");
   cmd->add_option("--mix", a->mix, "mix name, e.g. \"Gravel A\"")->required();
-  cmd->add_option("--csv", a->csv, "mix table (default: bundled datasets/no_fines_concrete.csv)");
+  add_data_option(cmd, a->csv, "mix table CSV (default: bundled datasets/no_fines_concrete.csv)", DataAlias::CsvFlag);
   cmd->add_option("--target-e-gpa", a->target_e_gpa, "target Young's modulus [GPa] (moves E_c = E_bar)");
   cmd->add_option("--target-poisson", a->target_poisson, "target Poisson's ratio (moves kn/ks of contacts and bonds)");
   cmd->add_option("--target-ucs-mpa", a->target_ucs_mpa, "target compressive strength [MPa]");
@@ -245,7 +247,7 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--start-modulus-gpa", a->start_modulus_gpa, "start E_c = E_bar [GPa] (default 30)");
   cmd->add_option("--start-stiffness-ratio", a->start_stiffness_ratio, "start kn/ks (default 2)");
   cmd->add_option("--start-pb-strength-mpa", a->start_strength,
-                  "start sigma_c [MPa], or 'estimator' (default: seed 000 Table 3 at the target UCS or the mix's fc)");
+                  "start sigma_c [MPa], or 'estimator' (default: Gyurko & Nemes Table 3 at the target UCS or the mix's fc)");
   cmd->add_option("--start-cohesion-ratio", a->start_cohesion_ratio, "start c / sigma_c (default 0.85)");
   cmd->add_option("--seeds", a->seeds, "packings per test and evaluation (default 3)")->check(CLI::Range(1, 1000));
   cmd->add_option("--first-seed", a->first_seed, "first packing seed (default 1)");
@@ -256,7 +258,7 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--backend", a->backend, "dem (default) or standin (a cheap known law, for demonstrations and tests)")
       ->check(CLI::IsMember({"dem", "standin"}));
   cmd->add_option("--cache-dir", a->cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
-  cmd->add_option("--threads", a->threads, "runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
+  a->concurrency.add_to(cmd);
   cmd->add_option("--h5", a->h5, "write the record (demcal/properties/1) to this HDF5 file");
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
   cmd->callback([a, cmd, &ctx] {

@@ -54,7 +54,7 @@ int run_convergence_command(const ConvergenceArgs& a, const std::string& command
     std::cerr << "convergence " << o.base.mix.name << ": " << o.levels.size() << " resolutions x " << o.base.seeds
               << " seeds, " << a.common.worker_count() << " workers" << std::endl;
 
-  calib::LocalExecutor executor(a.common.worker_count());
+  calib::LocalExecutor executor(a.common.worker_count(), a.common.threads_per_run());
   const auto r = calib::study::run_convergence(o, executor, a.common.progress("convergence"));
   calib::study::write_convergence(r, files, command_line);
 
@@ -92,8 +92,8 @@ int run_convergence_command(const ConvergenceArgs& a, const std::string& command
     for (const auto& row : r.rows) {
       const auto& s = row.stats;
       t.rows.push_back({row.level.label, fixed(s.mean_particles, 0), fixed(s.mean_peak_pa / kMPa, 3),
-                        fixed(s.sdev_peak_pa / kMPa, 3), fixed(s.mean_young_modulus_pa / kGPa, 2),
-                        fixed(s.sdev_young_modulus_pa / kGPa, 2), fixed(s.mean_poisson_ratio, 3),
+                        sdev_text(s.sdev_peak_pa / kMPa, s.ok_runs, 3), fixed(s.mean_young_modulus_pa / kGPa, 2),
+                        sdev_text(s.sdev_young_modulus_pa / kGPa, s.ok_runs, 2), fixed(s.mean_poisson_ratio, 3),
                         fixed(s.tension_fraction, 3), pct(row.peak_change), pct(row.modulus_change),
                         std::to_string(s.ok_runs) + "/" + std::to_string(s.runs)});
     }
@@ -113,7 +113,7 @@ int run_convergence_command(const ConvergenceArgs& a, const std::string& command
 
 void add_convergence_command(CLI::App& app, CommandContext& ctx) {
   auto a = std::make_shared<ConvergenceArgs>();
-  auto* cmd = app.add_subcommand("convergence", "The same UCS test at increasing resolution (seed 003)");
+  auto* cmd = app.add_subcommand("convergence", "The same UCS test at increasing resolution (Shahrin et al.)");
   cmd->add_option("--resolutions", a->resolutions,
                   "comma-separated particle counts or coarse|normal|fine, increasing (default 500,1000,2000,4000,8000)");
   cmd->add_option("--tol", a->tol, "relative change of strength and modulus counted as converged (default 0.05)");

@@ -10,6 +10,7 @@
 
 #include "../commands.hpp"
 #include "../output.hpp"
+#include "data_option.hpp"
 #include "dem/error.hpp"
 #include "dem/plot/chart.hpp"
 #include "dem/units.hpp"
@@ -500,7 +501,7 @@ void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx) {
   auto d = std::make_shared<DiscoverArgs>();
   auto* cmd = estimator_cmd.add_subcommand(
       "discover", "Find an effect the base model lacks in its residuals, add it, report the error before and after");
-  cmd->add_option("csv", d->csv, "data CSV in the Table 2 format plus any covariate columns (default: bundled Table 2)");
+  add_data_option(cmd, d->csv, "data CSV in the Table 2 format plus any covariate columns (default: bundled Table 2)", DataAlias::Positional);
   cmd->add_flag("--json", d->json, "print exactly one JSON object to stdout");
   cmd->add_option("--max-effects", d->max_effects, "effects to add at most (default: what the rows allow, at most 3)")
       ->check(CLI::Range(1, 20));

@@ -13,6 +13,7 @@
 #include "estimator/params_io.hpp"
 #include "estimator/report.hpp"
 #include "../output.hpp"
+#include "data_option.hpp"
 
 namespace demcal::cli {
 namespace {
@@ -169,7 +170,7 @@ void print_report(const est::EstimatorReport& r, std::ostream& os) {
   std::string fixed_list;
   for (const auto& f : r.fixed_names) fixed_list += (fixed_list.empty() ? "" : ", ") + f;
 
-  os << "Estimator of the parallel-bond normal strength, seed 000 eq. 2-5\n"
+  os << "Estimator of the parallel-bond normal strength, Gyurko & Nemes eq. 2-5\n"
      << "data: " << r.source << " (" << r.rows << " mixes); residual: " << est::to_string(r.residual)
      << (absolute ? " (SSE in MPa^2, as the paper)" : " (ln(predicted/measured))") << "; solver: Ceres LM\n\n";
 
@@ -219,7 +220,7 @@ void print_report(const est::EstimatorReport& r, std::ostream& os) {
   add("this fit (" + (fixed_list.empty() ? std::string("none fixed") : fixed_list + " fixed") + ")", r.own);
   os << summary.render();
   const bool mean_ok = r.paper.mean_abs_rel_error < 0.02, max_ok = r.paper.max_abs_rel_error < 0.035;
-  os << "Seed 000 states mean error < 2 % and max < 3.5 % for Table 3 on its Table 2; on these data Table 3 gives mean "
+  os << "Gyurko & Nemes state mean error < 2 % and max < 3.5 % for Table 3 on its Table 2; on these data Table 3 gives mean "
      << pct(r.paper.mean_abs_rel_error) << " % (" << (mean_ok ? "within" : "over") << "), max "
      << pct(r.paper.max_abs_rel_error) << " % at " << r.paper.rows[r.paper.max_row].name << " ("
      << (max_ok ? "within" : "over") << ").\n";
@@ -342,9 +343,9 @@ int run_fit(const FitArgs& a) {
 int run_predict(const PredictArgs& a) {
   est::MixInput x;
   const auto agg = dem::parse_aggregate(a.aggregate);
-  if (!agg) throw dem::InputError("--aggregate '" + a.aggregate + "': unknown aggregate (gravel|crushed|lightweight)");
+  if (!agg) throw dem::InputError("--aggregate '" + a.aggregate + "': unknown aggregate (" + dem::kAggregateChoices + ")");
   const auto grad = dem::parse_grading(a.grading);
-  if (!grad) throw dem::InputError("--grading '" + a.grading + "': unknown grading (A|C|N)");
+  if (!grad) throw dem::InputError("--grading '" + a.grading + "': unknown grading (" + dem::kGradingChoices + ")");
   if (!(std::isfinite(a.density_kg_m3) && a.density_kg_m3 > 0.0))
     throw dem::InputError("--density-kg-m3 must be > 0");
   if (!(std::isfinite(a.fc_mpa) && a.fc_mpa > 0.0)) throw dem::InputError("--fc-mpa must be > 0");
@@ -367,7 +368,7 @@ int run_predict(const PredictArgs& a) {
     std::cout << "estimated parallel-bond normal strength: " << fixed(pb_pa / kMPa, 3) << " MPa\n"
               << "factors (eq. 2-5): f_L " << sig(f[0], 5) << ", f_C " << sig(f[1], 5) << ", f_NF " << sig(f[2], 5)
               << ", f_R " << sig(f[3], 5) << ", f_D " << sig(f[4], 5) << "\n"
-              << "parameters: " << (a.params.empty() ? std::string("seed 000 Table 3 (published)") : a.params)
+              << "parameters: " << (a.params.empty() ? std::string("Gyurko & Nemes Table 3 (published)") : a.params)
               << '\n';
     for (const auto& w : warnings) std::cerr << "warning: " << w << '\n';
   }
@@ -377,14 +378,14 @@ int run_predict(const PredictArgs& a) {
 }  // namespace
 
 void add_estimator_command(CLI::App& app, CommandContext& ctx) {
-  auto* cmd = app.add_subcommand("estimator", "Estimate the parallel-bond normal strength from lab data (seed 000)");
+  auto* cmd = app.add_subcommand("estimator", "Estimate the parallel-bond normal strength from lab data (Gyurko & Nemes five-factor model)");
   cmd->require_subcommand(1);
 
   auto fit_args = std::make_shared<FitArgs>();
   auto* fit = cmd->add_subcommand("fit", "Fit the five-factor model (Ceres LM) and report diagnostics");
-  fit->add_option("csv", fit_args->csv,
+  add_data_option(fit, fit_args->csv,
                   "data CSV with name,aggregate,grading,density_kg_m3,fc_mpa,pb_strength_mpa "
-                  "(default: bundled datasets/no_fines_concrete.csv)");
+                  "(default: bundled datasets/no_fines_concrete.csv)", DataAlias::Positional);
   fit->add_option("--residual", fit_args->residual, "absolute (MPa, the paper's SSE) or relative (ln ratio)")
       ->check(CLI::IsMember({"absolute", "relative"}));
   fit->add_flag("--json", fit_args->json, "print exactly one JSON object to stdout");
@@ -395,12 +396,12 @@ void add_estimator_command(CLI::App& app, CommandContext& ctx) {
 
   auto predict_args = std::make_shared<PredictArgs>();
   auto* predict = cmd->add_subcommand("predict", "Estimate sigma_pb of one mix");
-  predict->add_option("--aggregate", predict_args->aggregate, "gravel|crushed|lightweight")->required();
-  predict->add_option("--grading", predict_args->grading, "A|C|N")->required();
+  predict->add_option("--aggregate", predict_args->aggregate, dem::kAggregateChoices)->required();
+  predict->add_option("--grading", predict_args->grading, dem::kGradingChoices)->required();
   predict->add_option("--density-kg-m3", predict_args->density_kg_m3, "density (kg/m^3)")->required();
   predict->add_option("--fc-mpa", predict_args->fc_mpa, "cube compressive strength (MPa)")->required();
   predict->add_option("--params", predict_args->params,
-                      "parameter file from `estimator fit --save` (default: seed 000 Table 3)");
+                      "parameter file from `estimator fit --save` (default: Gyurko & Nemes Table 3)");
   predict->add_flag("--json", predict_args->json, "print exactly one JSON object to stdout");
   predict->callback([predict_args, &ctx] { ctx.exit_code = run_predict(*predict_args); });
 

@@ -11,6 +11,7 @@
 #include "../output.hpp"
 #include "calib/savings.hpp"
 #include "calib_args.hpp"
+#include "data_option.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/mix.hpp"
 
@@ -66,7 +67,7 @@ int run_savings(const SavingsArgs& a) {
     std::lock_guard lock(err_mutex);
     std::cerr << line << std::endl;
   };
-  calib::LocalExecutor executor(a.common.workers());
+  calib::LocalExecutor executor(a.common.workers(), a.common.threads_per_run());
   const calib::SavingsReport rep = calib::run_savings(o, executor);
   const auto files = calib::write_savings_report(rep, o.out_dir);
 
@@ -124,7 +125,7 @@ int run_savings(const SavingsArgs& a) {
 void add_savings_command(CLI::App& app, CommandContext& ctx) {
   auto a = std::make_shared<SavingsArgs>();
   auto* cmd = app.add_subcommand("savings", "Calibrate every mix warm and cold and report the savings");
-  cmd->add_option("csv", a->csv, "mix table (default: bundled datasets/no_fines_concrete.csv)");
+  add_data_option(cmd, a->csv, "mix table CSV (default: bundled datasets/no_fines_concrete.csv)", DataAlias::Positional);
   cmd->add_option("--mix", a->mixes, "only these mixes (repeatable; default: all)");
   cmd->add_option("--cold-starts", a->cold_starts, "random starts per mix (default 5)")->check(CLI::Range(0, 1000));
   cmd->add_option("--parallel", a->parallel, "calibrations in flight at once (default 0: all of a phase)");

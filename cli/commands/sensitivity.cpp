@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-/// `demcal sensitivity`: the one-at-a-time design of seed 002 (calib/study/sensitivity.hpp).
+/// `demcal sensitivity`: the one-at-a-time design of the masonry-block study (PFC2D/3D) (calib/study/sensitivity.hpp).
 #include <iostream>
 #include <memory>
 
@@ -67,7 +67,7 @@ int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const s
               << " parameters at -2C, -C, +C, +2C (C = " << a.step_percent << " % of the initial value) and the initial "
               << "point, " << o.base.seeds << " seeds each, " << a.common.worker_count() << " workers" << std::endl;
 
-  calib::LocalExecutor executor(a.common.worker_count());
+  calib::LocalExecutor executor(a.common.worker_count(), a.common.threads_per_run());
   const auto r = calib::study::run_sensitivity(o, executor, a.common.progress("sensitivity"));
   calib::study::write_sensitivity(r, files, command_line);
 
@@ -83,7 +83,7 @@ int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const s
                           {"value", pt.value},
                           {"skipped", pt.skipped},
                           {"mean_peak_stress_mpa", json_number(pt.stats.mean_peak_pa / kMPa)},
-                          {"sdev_peak_stress_mpa", json_number(pt.stats.sdev_peak_pa / kMPa)},
+                          {"sdev_peak_stress_mpa", sdev_json(pt.stats.sdev_peak_pa / kMPa, pt.stats.ok_runs)},
                           {"peak_change", json_number(pt.peak_change)},
                           {"strain_at_peak_change", json_number(pt.strain_change)},
                           {"modulus_change", json_number(pt.modulus_change)},
@@ -118,7 +118,7 @@ int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const s
                         pct(at(4).modulus_change), pct(e.peak_swing)});
     }
     std::cout << "initial: peak " << fixed(r.initial.mean_peak_pa / kMPa, 3) << " MPa +- "
-              << fixed(r.initial.sdev_peak_pa / kMPa, 3) << " (" << r.initial.ok_runs << "/" << r.initial.runs
+              << sdev_text(r.initial.sdev_peak_pa / kMPa, r.initial.ok_runs, 3) << " (" << r.initial.ok_runs << "/" << r.initial.runs
               << " runs)\n"
               << t.render() << r.runs.size() << " UCS runs (" << r.failed_runs() << " failed), " << r.packings_generated
               << " packings generated, " << fixed(r.wall_seconds, 1) << " s\n"
@@ -132,9 +132,9 @@ int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const s
 
 void add_sensitivity_command(CLI::App& app, CommandContext& ctx) {
   auto a = std::make_shared<SensitivityArgs>();
-  auto* cmd = app.add_subcommand("sensitivity", "One-at-a-time parametric study, -2C .. +2C per parameter (seed 002)");
+  auto* cmd = app.add_subcommand("sensitivity", "One-at-a-time parametric study, -2C .. +2C per parameter (the masonry-block study, PFC2D/3D)");
   auto* params = cmd->add_option("--params", a->params,
-                                 "comma-separated micro-parameters (default: seed 002's set); known: " +
+                                 "comma-separated micro-parameters (default: the masonry-block study's set); known: " +
                                      calib::study::parameter_names());
   cmd->add_option("--step-percent", a->step_percent, "C as a percentage of each initial value (default 25)");
   a->common.add_to(cmd);

@@ -69,6 +69,37 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
 };
 
+// For an embedding caller (the Python module): the packing (mm) and, for the uniaxial test, the
+// stress-strain curve (MPa) and the final positions (mm).
+void emit_packing(const dem::Packing& p) {
+  if (!capturing()) return;
+  std::vector<double> xyz, r;
+  for (std::size_t i = 0; i < p.radius_m.size(); ++i) {
+    xyz.insert(xyz.end(), {p.position_m[i].x * 1e3, p.position_m[i].y * 1e3, p.position_m[i].z * 1e3});
+    r.push_back(p.radius_m[i] * 1e3);
+  }
+  emit_array("position_mm", std::move(xyz), {r.size(), 3});
+  emit_array("radius_mm", std::move(r), {p.radius_m.size()});
+}
+
+void emit_uniaxial(const dem::lab::UniaxialResult& r) {
+  if (!capturing()) return;
+  std::vector<double> strain, stress, lateral, broken, xyz;
+  for (const auto& c : r.curve) {
+    strain.push_back(c.strain);
+    stress.push_back(c.stress_pa / 1e6);
+    lateral.push_back(c.lateral_strain);
+    broken.push_back(static_cast<double>(c.broken_tension + c.broken_shear));
+  }
+  const std::size_t n = strain.size();
+  emit_array("strain", std::move(strain), {n});
+  emit_array("stress_mpa", std::move(stress), {n});
+  emit_array("lateral_strain", std::move(lateral), {n});
+  emit_array("broken_bonds", std::move(broken), {n});
+  for (const auto& x : r.final_position_m) xyz.insert(xyz.end(), {x.x * 1e3, x.y * 1e3, x.z * 1e3});
+  emit_array("final_position_mm", std::move(xyz), {r.final_position_m.size(), 3});
+}
+
 // The genesis and timing fields every test's JSON carries.
 void add_common_json(nlohmann::json& j, const dem::SimulationConfig& cfg, const dem::Packing& packing, double test_s,
                      int threads, const SimulateFlags& f) {
@@ -332,6 +363,7 @@ int run_simulate(const SimulateFlags& f) {
     progress.line("[genesis] " + stage + " " + fixed(100.0 * frac, 0) + " %");
   };
   const dem::Packing packing = dem::generate_packing(mix.fractions, cfg.genesis);
+  emit_packing(packing);
   if (!f.packing_out.empty()) {
     std::string text = "# demcal packing: x_m y_m z_m radius_m; vessel " + std::to_string(packing.box_min_m.x) + " " +
                        std::to_string(packing.box_min_m.y) + " " + std::to_string(packing.box_min_m.z) + " .. " +
@@ -365,6 +397,7 @@ int run_simulate(const SimulateFlags& f) {
   const dem::lab::UniaxialResult r = dem::lab::run_uniaxial(packing, mix.density_kg_m3, cfg.material, cfg.test);
   if (!r.ok) throw dem::RunError(r.message);
   if (!r.peak_found) std::cerr << "warning: " << r.message << '\n';
+  emit_uniaxial(r);
   if (!f.h5.empty()) {
     dem::io::UniaxialRecord rec{mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing,
                                 &cfg.material, &cfg.test, &r};
@@ -439,7 +472,7 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--mix", flags->mix, "mix name from the table, e.g. \"Gravel A\"");
   sub->add_option("--data", flags->data, "mix table CSV (default: datasets/no_fines_concrete.csv)");
   sub->add_option("--pb-strength-mpa", flags->pb_strength_mpa, "mean parallel-bond tensile strength [MPa]");
-  sub->add_option("--sdev-fraction", flags->sdev_fraction, "bond strength standard deviation / mean (seed 001)");
+  sub->add_option("--sdev-fraction", flags->sdev_fraction, "bond strength standard deviation / mean (PFC default 0.1; 0 here)");
   sub->add_option("--seed", flags->seed, "random seed of packing and bond strengths (default 1)");
   sub->add_option("--resolution", flags->resolution, "coarse (~2k) | normal (~20k) | fine (~100k particles, 150 mm cube)");
   sub->add_option("--target-particles", flags->target_particles, "particle count (overrides --resolution)");

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../output.hpp"
+#include "concurrency.hpp"
 #include "calib/study/output.hpp"
 #include "calib/study/parameter.hpp"
 #include "calib/study/runs.hpp"
@@ -35,14 +36,14 @@ struct StudyArgs {
   double pb_strength_mpa = NAN;
   double strain_rate = NAN;
   std::vector<std::string> set;  ///< NAME=VALUE base overrides
-  int workers = 0;
+  Concurrency concurrency;  ///< --workers (runs at once), --threads (OpenMP threads per run)
   bool json = false, quiet = false;
 
   /// `with_resolution`: false for `convergence` (its levels are the resolutions).
   void add_to(CLI::App* cmd, bool with_resolution = true) {
     cmd->add_option("--mix", mix, "mix name from the table, e.g. \"Gravel A\"")->required();
     cmd->add_option("--data", data, "mix table CSV (default: datasets/no_fines_concrete.csv)");
-    cmd->add_option("--seeds", seeds, "random packings per design point (default 5, as seeds 000/001)");
+    cmd->add_option("--seeds", seeds, "random packings per design point (default 5, as Gyurko & Nemes)");
     cmd->add_option("--first-seed", first_seed, "seeds first-seed .. first-seed + seeds - 1 (default 1)");
     if (with_resolution) {
       cmd->add_option("--resolution", resolution, "coarse|normal|fine: 2,000 / 20,000 / 100,000 particles per 150 mm cube");
@@ -57,7 +58,7 @@ struct StudyArgs {
                                       calib::study::parameter_names());
     cmd->add_option("--out", out, "output folder (created if missing; default .)");
     cmd->add_option("--cache-dir", cache_dir, "packing cache folder (default: <out>/.demcal_cache)");
-    cmd->add_option("--workers,--threads", workers, "UCS runs at once (executor workers; default: all cores)");
+    concurrency.add_to(cmd);
     cmd->add_flag("--json", json, "print exactly one JSON object to stdout");
     cmd->add_flag("--quiet", quiet, "no progress lines on stderr");
   }
@@ -110,7 +111,6 @@ struct StudyArgs {
         throw dem::InputError("--strain-rate-per-s: must be a finite number > 0");
       b.uniaxial.strain_rate_per_s = strain_rate;
     }
-    if (workers < 0) throw dem::InputError("--workers: must be >= 0");
     b.cache_dir = cache_dir.empty() ? std::filesystem::path(out) / ".demcal_cache" : std::filesystem::path(cache_dir);
     return b;
   }
@@ -134,9 +134,8 @@ struct StudyArgs {
     }
   }
 
-  [[nodiscard]] int worker_count() const {
-    return workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  }
+  [[nodiscard]] int worker_count() const { return concurrency.worker_count(); }
+  [[nodiscard]] int threads_per_run() const { return concurrency.threads_per_run(); }
 
   /// One stderr line per finished run unless --quiet.
   [[nodiscard]] calib::study::RunProgress progress(const std::string& command) const {
@@ -198,10 +197,10 @@ inline nlohmann::json point_json(const calib::study::PointStats& s, const std::v
   nlohmann::json peaks = nlohmann::json::array();
   for (const auto& r : runs) peaks.push_back(r.ok ? json_number(r.peak_stress_pa / dem::units::kMPa) : nlohmann::json(nullptr));
   return {{"mean_peak_stress_mpa", json_number(s.mean_peak_pa / dem::units::kMPa)},
-          {"sdev_peak_stress_mpa", json_number(s.sdev_peak_pa / dem::units::kMPa)},
+          {"sdev_peak_stress_mpa", sdev_json(s.sdev_peak_pa / dem::units::kMPa, s.ok_runs)},
           {"mean_strain_at_peak", json_number(s.mean_strain_at_peak)},
           {"mean_young_modulus_gpa", json_number(s.mean_young_modulus_pa / dem::units::kGPa)},
-          {"sdev_young_modulus_gpa", json_number(s.sdev_young_modulus_pa / dem::units::kGPa)},
+          {"sdev_young_modulus_gpa", sdev_json(s.sdev_young_modulus_pa / dem::units::kGPa, s.ok_runs)},
           {"mean_poisson_ratio", json_number(s.mean_poisson_ratio)},
           {"tension_fraction", json_number(s.tension_fraction)},
           {"ok_runs", s.ok_runs},

@@ -64,7 +64,7 @@ int run_sweep_command(const SweepArgs& a, const std::string& command_line) {
               << o.base.seeds << " seeds = " << o.values.size() * o.base.seeds << " UCS runs, "
               << a.common.worker_count() << " workers; packings in " << o.base.cache_dir.string() << std::endl;
 
-  calib::LocalExecutor executor(a.common.worker_count());
+  calib::LocalExecutor executor(a.common.worker_count(), a.common.threads_per_run());
   const auto r = calib::study::run_sweep(o, executor, a.common.progress("sweep"));
   calib::study::write_sweep(r, files, command_line);
 
@@ -90,7 +90,7 @@ int run_sweep_command(const SweepArgs& a, const std::string& command_line) {
     for (const auto& row : r.rows) {
       const auto& s = row.stats;
       t.rows.push_back({calib::study::csv_number(row.value), fixed(s.mean_peak_pa / kMPa, 3),
-                        fixed(s.sdev_peak_pa / kMPa, 3), fixed(s.mean_strain_at_peak, 5),
+                        sdev_text(s.sdev_peak_pa / kMPa, s.ok_runs, 3), fixed(s.mean_strain_at_peak, 5),
                         fixed(s.mean_young_modulus_pa / kGPa, 2), fixed(s.mean_poisson_ratio, 3),
                         fixed(s.tension_fraction, 3), std::to_string(s.ok_runs) + "/" + std::to_string(s.runs)});
     }
@@ -105,7 +105,7 @@ int run_sweep_command(const SweepArgs& a, const std::string& command_line) {
 
 void add_sweep_command(CLI::App& app, CommandContext& ctx) {
   auto a = std::make_shared<SweepArgs>();
-  auto* cmd = app.add_subcommand("sweep", "Sweep one micro-parameter over a list of values x K seeds (seed 001)");
+  auto* cmd = app.add_subcommand("sweep", "Sweep one micro-parameter over a list of values x K seeds (as the sdev study of no-fines concrete: 5 packings per value)");
   cmd->add_option("--param", a->param, "micro-parameter: " + calib::study::parameter_names())->required();
   cmd->add_option("--values", a->values, "comma-separated values in the parameter's unit, e.g. 0,1,10,20")->required();
   a->common.add_to(cmd);

@@ -14,6 +14,7 @@ std::optional<Aggregate> parse_aggregate(std::string_view s) {
   if (s == "gravel") return Aggregate::Gravel;
   if (s == "crushed") return Aggregate::Crushed;
   if (s == "lightweight") return Aggregate::Lightweight;
+  if (s == "recycled" || s == "other") return Aggregate::Other;
   return std::nullopt;
 }
 
@@ -21,6 +22,13 @@ std::optional<Grading> parse_grading(std::string_view s) {
   if (s == "A") return Grading::A;
   if (s == "C") return Grading::C;
   if (s == "N") return Grading::N;
+  if (s == "other") return Grading::Other;
+  // A sieve range d/D in mm (EN 12620 style), e.g. 0/32: a graded mix with fines.
+  const auto slash = s.find('/');
+  if (slash != std::string_view::npos && slash > 0 && slash + 1 < s.size()) {
+    const auto d = parse_number(s.substr(0, slash)), big_d = parse_number(s.substr(slash + 1));
+    if (d && big_d && *d >= 0.0 && *big_d > *d) return Grading::Other;
+  }
   return std::nullopt;
 }
 
@@ -29,6 +37,7 @@ std::string_view to_string(Aggregate a) {
     case Aggregate::Gravel: return "gravel";
     case Aggregate::Crushed: return "crushed";
     case Aggregate::Lightweight: return "lightweight";
+    case Aggregate::Other: return "other";
   }
   return "?";
 }
@@ -38,6 +47,7 @@ std::string_view to_string(Grading g) {
     case Grading::A: return "A";
     case Grading::C: return "C";
     case Grading::N: return "N";
+    case Grading::Other: return "other";
   }
   return "?";
 }
@@ -99,10 +109,10 @@ MixTable load_mix_table(const std::filesystem::path& path) {
     for (const Mix& other : t.mixes)
       if (other.name == m.name) csv.fail(r, c_name, "duplicated mix name \"" + m.name + "\"");
     const auto agg = parse_aggregate(csv.text(r, c_agg));
-    if (!agg) csv.fail(r, c_agg, "unknown aggregate '" + csv.text(r, c_agg) + "' (gravel|crushed|lightweight)");
+    if (!agg) csv.fail(r, c_agg, "unknown aggregate '" + csv.text(r, c_agg) + "' (" + kAggregateChoices + ")");
     m.aggregate = *agg;
     const auto grad = parse_grading(csv.text(r, c_grad));
-    if (!grad) csv.fail(r, c_grad, "unknown grading '" + csv.text(r, c_grad) + "' (A|C|N)");
+    if (!grad) csv.fail(r, c_grad, "unknown grading '" + csv.text(r, c_grad) + "' (" + kGradingChoices + ")");
     m.grading = *grad;
     double sum = 0.0;
     for (const auto& [c, range] : frac_cols) {

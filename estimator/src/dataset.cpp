@@ -39,9 +39,9 @@ Dataset from_table(dem::CsvTable table) {
       if (other.name == o.name)
         table.fail(r, c_name, "duplicated mix name \"" + o.name + "\" (first on line " + std::to_string(other.line) + ")");
     const auto agg = dem::parse_aggregate(table.text(r, c_agg));
-    if (!agg) table.fail(r, c_agg, "unknown aggregate '" + table.text(r, c_agg) + "' (expected gravel|crushed|lightweight)");
+    if (!agg) table.fail(r, c_agg, "unknown aggregate '" + table.text(r, c_agg) + "' (expected " + dem::kAggregateChoices + ")");
     const auto grad = dem::parse_grading(table.text(r, c_grad));
-    if (!grad) table.fail(r, c_grad, "unknown grading '" + table.text(r, c_grad) + "' (expected A|C|N)");
+    if (!grad) table.fail(r, c_grad, "unknown grading '" + table.text(r, c_grad) + "' (expected " + dem::kGradingChoices + ")");
     o.input.aggregate = *agg;
     o.input.grading = *grad;
     o.input.density_kg_m3 = table.positive(r, c_rho);

@@ -173,6 +173,13 @@ std::vector<std::string> extrapolation_warnings(const SavedParams& saved, const 
     if (std::find(saved.categories.begin(), saved.categories.end(), c) == saved.categories.end())
       w.push_back("no mix of type " + c + " was in the fitted data");
   }
+  // Gyurko & Nemes eq. 2-5 know three aggregates and the no-fines grading; other classes get no factor.
+  if (x.aggregate == dem::Aggregate::Other)
+    w.push_back("aggregate class 'other' (e.g. recycled) is not in Gyurko & Nemes Table 2: no aggregate factor, "
+                "treated as gravel (f_L = f_C = 1)");
+  if (x.grading == dem::Grading::Other)
+    w.push_back("grading class 'other' (e.g. 0/32) is not in Gyurko & Nemes Table 2: a graded mix with fines, no "
+                "no-fines factor (f_NF = 1)");
   if (x.aggregate == dem::Aggregate::Lightweight)
     w.push_back("c_lightweight rests on the lightweight mix(es) of the fitted data alone (one mix in seed 000)");
   return w;

@@ -76,7 +76,7 @@ TEST(EstimatorDataset, UnknownAggregateOrGrading) {
   auto msg = error_of(kHeader + "m,basalt,A,2300,30,24\n");
   EXPECT_NE(msg.find("lab.csv:2: field 'aggregate': unknown aggregate 'basalt'"), std::string::npos) << msg;
   msg = error_of(kHeader + "m,gravel,B,2300,30,24\n");
-  EXPECT_NE(msg.find("lab.csv:2: field 'grading': unknown grading 'B' (expected A|C|N)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("lab.csv:2: field 'grading': unknown grading 'B' (expected A|C|N"), std::string::npos) << msg;
 }
 
 TEST(EstimatorDataset, EmptyFileAndHeaderOnly) {

@@ -20,7 +20,7 @@ MeanSdev mean_sdev(const std::vector<double>& v) {
   double s = 0.0;
   for (double x : v) s += x;
   const double mean = s / static_cast<double>(v.size());
-  if (v.size() < 2) return {mean, 0.0};
+  if (v.size() < 2) return {mean, std::nan("")};  // a sample sdev needs two values: undefined, not 0
   double q = 0.0;
   for (double x : v) q += (x - mean) * (x - mean);
   return {mean, std::sqrt(q / static_cast<double>(v.size() - 1))};

@@ -14,11 +14,18 @@
 
 namespace dem {
 
-enum class Aggregate { Gravel, Crushed, Lightweight };
-enum class Grading { A, C, N };
+/// The aggregate classes of Gyurko & Nemes Table 2, and Other: an aggregate the estimator has no
+/// factor for (recycled, or "other"), treated as gravel there (f_L = f_C = 1).
+enum class Aggregate { Gravel, Crushed, Lightweight, Other };
+/// The gradings of Table 2 (A, C graded; N no-fines), and Other: a graded mix with fines given by
+/// its sieve range (e.g. "0/32") or "other", for which the estimator has no no-fines factor (f_NF = 1).
+enum class Grading { A, C, N, Other };
 
-[[nodiscard]] std::optional<Aggregate> parse_aggregate(std::string_view s);  ///< gravel|crushed|lightweight
-[[nodiscard]] std::optional<Grading> parse_grading(std::string_view s);      ///< A|C|N
+[[nodiscard]] std::optional<Aggregate> parse_aggregate(std::string_view s);  ///< gravel|crushed|lightweight|recycled|other
+[[nodiscard]] std::optional<Grading> parse_grading(std::string_view s);      ///< A|C|N|other|d/D (e.g. 0/32)
+/// What the parsers accept, for error messages.
+inline constexpr const char* kAggregateChoices = "gravel|crushed|lightweight, or recycled|other (no aggregate factor)";
+inline constexpr const char* kGradingChoices = "A|C|N, or other or a sieve range d/D such as 0/32 (graded, no no-fines factor)";
 [[nodiscard]] std::string_view to_string(Aggregate a);
 [[nodiscard]] std::string_view to_string(Grading g);
 

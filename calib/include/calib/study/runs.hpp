@@ -48,7 +48,7 @@ struct StudyBase {
 /// Mean and spread of one point over its seeds (failed runs left out).
 struct PointStats {
   std::size_t runs = 0, ok_runs = 0;
-  double mean_peak_pa = 0.0, sdev_peak_pa = 0.0;  ///< sample standard deviation (n - 1); 0 for one run
+  double mean_peak_pa = 0.0, sdev_peak_pa = 0.0;  ///< sample standard deviation (n - 1); NaN (undefined) for one run
   double mean_strain_at_peak = 0.0, sdev_strain_at_peak = 0.0;
   double mean_young_modulus_pa = 0.0, sdev_young_modulus_pa = 0.0;
   double mean_poisson_ratio = 0.0;

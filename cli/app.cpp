@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+#include "app.hpp"
+
+#include <iostream>
+
+#include "dem/error.hpp"
+
+#ifndef DEMCAL_VERSION
+#define DEMCAL_VERSION "unknown"
+#endif
+#ifndef DEMCAL_GIT_REV
+#define DEMCAL_GIT_REV "unknown"
+#endif
+
+namespace demcal::cli {
+
+std::string version_string() { return std::string("demcal ") + DEMCAL_VERSION + " (git " + DEMCAL_GIT_REV + ")"; }
+
+void build_app(CLI::App& app, CommandContext& ctx) {
+  app.require_subcommand(1);
+  app.set_version_flag("--version", version_string(), "print the version and git revision, then exit");
+  // Command registrations (one per file in cli/commands/).
+  add_simulate_command(app, ctx);
+  add_estimator_command(app, ctx);
+  add_calibrate_command(app, ctx);
+  add_savings_command(app, ctx);
+  add_calibrate_properties_command(app, ctx);
+  add_sweep_command(app, ctx);
+  add_sensitivity_command(app, ctx);
+  add_convergence_command(app, ctx);
+}
+
+std::string unknown_command_message(const CLI::App& app, const std::vector<std::string>& args) {
+  if (args.empty() || args.front().empty() || args.front()[0] == '-') return {};
+  std::string valid;
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    known = known || sub->check_name(args.front());
+    valid += (valid.empty() ? "" : ", ") + sub->get_name();
+  }
+  if (known) return {};
+  return "unknown command '" + args.front() + "'; valid commands: " + valid + " (demcal <command> --help for its flags)";
+}
+
+int run_main(int argc, char** argv) {
+  CLI::App app{"demcal: calibration workbench for bonded-particle (DEM) models of concrete"};
+  CommandContext ctx;
+  build_app(app, ctx);
+  const std::vector<std::string> args(argv + (argc > 0 ? 1 : 0), argv + argc);
+  if (const auto m = unknown_command_message(app, args); !m.empty()) {
+    std::cerr << "error: " << m << '\n';
+    return 2;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const dem::InputError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  } catch (const dem::RunError& e) {
+    std::cerr << "run failed: " << e.what() << '\n';
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << '\n';
+    return 1;
+  }
+  return ctx.exit_code;
+}
+
+}  // namespace demcal::cli
