@@ -184,6 +184,11 @@ SavingsReport run_savings(const CampaignOptions& o, Executor& executor) {
                        ? std::to_string(static_cast<long long>(*o.base.spec.genesis.target_particles)) + " particles"
                        : std::string(dem::to_string(o.base.spec.genesis.resolution));
   rep.estimator_source = o.base.estimator_source;
+  {
+    std::error_code ec;
+    rep.paper_table = o.data_source.empty() ||
+                      std::filesystem::equivalent(o.data_source, dem::bundled_mix_table(), ec);
+  }
   rep.workers = executor.concurrency();
 
   // Phase 1: warm, from the estimator. Genesis of every packing happens here.
@@ -375,8 +380,11 @@ std::string savings_markdown(const SavingsReport& rep) {
      << "- This run of the campaign: " << fmt(rep.wall_seconds, 1) << " s wall, " << fmt(rep.cpu_seconds, 1)
      << " s CPU.\n";
 
-  md << "\n## Table 2 as our DEM sees it\n\n"
-     << "| mix | ρ kg/m³ | σcomp MPa | σpb MPa (paper, PFC3D) | σpb MPa (ours) | ours / paper | converged |\n"
+  // The given sigma_pb is the paper's (PFC3D) only for the bundled table; a user's file is theirs.
+  const std::string given = rep.paper_table ? "paper, PFC3D" : "given in your data";
+  md << (rep.paper_table ? "\n## Table 2 as our DEM sees it\n\n" : "\n## Your mixes as our DEM sees them\n\n")
+     << "| mix | ρ kg/m³ | σcomp MPa | σpb MPa (" << given << ") | σpb MPa (ours) | ours / "
+     << (rep.paper_table ? "paper" : "given") << " | converged |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& ms : rep.mixes)
     md << "| " << ms.mix.name << " | " << fmt(ms.mix.density_kg_m3, 0) << " | " << fmt(ms.mix.fc_pa / kMPa, 1) << " | "
@@ -405,8 +413,11 @@ std::string savings_markdown(const SavingsReport& rep) {
          << pct(row.rel_error) << " | " << fmt(loo / kMPa, 2) << " | " << pct(loo / row.measured_pa - 1.0) << " |\n";
     }
   }
-  md << "\nFiles: savings.csv (this table per mix), table2_dem.csv (Table 2 format), estimator_dem.json (refitted "
-        "parameters for `demcal calibrate --estimator-params`), convergence.png, history/*.h5 (every evaluation).\n";
+  // Only the files write_savings_report() writes for this report.
+  md << "\nFiles: savings.csv (this table per mix), table2_dem.csv (" << (rep.paper_table ? "Table 2" : "your table's")
+     << " format, with our sigma_pb)"
+     << (rep.refit_report ? ", estimator_dem.json (refitted parameters for `demcal calibrate --estimator-params`)" : "")
+     << ", convergence.png, history/*.h5 (every evaluation).\n";
   return md.str();
 }
 

@@ -48,6 +48,7 @@ int run_savings(const SavingsArgs& a) {
   o.refit_pass = !a.no_refit;
   o.parallel = a.parallel;
   o.out_dir = a.out;
+  o.data_source = a.csv;
   {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);

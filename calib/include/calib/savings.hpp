@@ -33,6 +33,9 @@ struct CampaignOptions {
   bool refit_pass = true;             ///< warm again from the leave-one-out refitted estimator
   std::filesystem::path out_dir;      ///< histories go to out_dir / "history"
   std::size_t parallel = 0;           ///< calibrations in flight at once (0 = all of a phase)
+  /// The mix table's file: the report calls its sigma_pb "paper, PFC3D" only for the bundled
+  /// Gyurko & Nemes table, "given" for a user's own (empty: the bundled table).
+  std::filesystem::path data_source;
   /// Progress of every calibration, with a label such as "Crushed A cold#3".
   std::function<void(const std::string& label, const CalibrationProgress&)> on_evaluation;
   std::function<void(const std::string& line)> log;
@@ -61,6 +64,7 @@ struct SavingsReport {
   std::size_t seeds = 0;
   double tolerance = 0.0;
   std::string method, backend, resolution, estimator_source;
+  bool paper_table = true;              ///< the mixes come from the bundled Gyurko & Nemes table
   double mean_particles = 0.0;          ///< per packing, from the UCS runs
   int workers = 0;                      ///< executor concurrency
   std::size_t packings_generated = 0;   ///< geneses run by the campaign
