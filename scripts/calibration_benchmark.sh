@@ -26,7 +26,7 @@ summary() {  # phase from a savings --json file
 
 echo "== warm: seven mixes from the estimator, 5 seeds, $RES, empty cache"
 start=$(date +%s.%N)
-eval "\"$DEMCAL\" savings --resolution \"$RES\" --seeds 5 --cold-starts 0 --no-refit --threads $THREADS \
+eval "\"$DEMCAL\" savings --resolution \"$RES\" --seeds 5 --cold-starts 0 --no-refit --workers $THREADS \
   --out \"$OUT/report\" --cache-dir \"$OUT/cache\" --json $EXTRA" >"$OUT/warm.json" 2>"$OUT/warm.log"
 end=$(date +%s.%N)
 cp "$OUT/report/report.md" "$OUT/warm_report.md"
@@ -36,7 +36,7 @@ jq -r '.mixes[] | "  \(.mix): \(.warm_evaluations) evaluations, sigma_pb \(.pb_s
 echo "warm wall time (command): $(echo "$end - $start" | bc) s"
 
 echo "== cold ($COLD random starts per mix) and the leave-one-out refit pass, same packings"
-eval "\"$DEMCAL\" savings --resolution \"$RES\" --seeds 5 --cold-starts $COLD --threads $THREADS \
+eval "\"$DEMCAL\" savings --resolution \"$RES\" --seeds 5 --cold-starts $COLD --workers $THREADS \
   --out \"$OUT/report\" --cache-dir \"$OUT/cache\" --json $EXTRA" >"$OUT/full.json" 2>"$OUT/full.log"
 summary "$OUT/full.json" cold
 summary "$OUT/full.json" refit

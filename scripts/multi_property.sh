@@ -36,7 +36,7 @@ PY
 )
   echo "truth targets (mean of seeds 1-3): E $E GPa, nu $NU, UCS $UCS MPa, direct tension $TEN MPa"
   "$D" calibrate-properties --mix "Gravel A" --target-e-gpa "$E" --target-poisson "$NU" --target-ucs-mpa "$UCS" \
-    --target-tensile-mpa "$TEN" --start-modulus-gpa 20 --start-stiffness-ratio 1.4 --seeds 3 --threads 2 \
+    --target-tensile-mpa "$TEN" --start-modulus-gpa 20 --start-stiffness-ratio 1.4 --seeds 3 --workers 2 \
     --cache-dir "$out/cache" --h5 "$out/recover.h5" --json > "$out/recover.json" 2> "$out/recover.log" || true
   python3 - "$out/recover.json" <<'PY'
 import json, sys
@@ -52,7 +52,7 @@ PY
 fi
 if [ "$what" = all ] || [ "$what" = lab ]; then
   "$D" calibrate-properties --mix "Gravel A" --target-e-gpa 30 --target-poisson 0.2 --target-ucs-mpa 32 \
-    --target-tensile-mpa 3.2 --seeds 3 --threads 2 --max-evals 8 --cache-dir "$out/cache" --h5 "$out/lab.h5" \
+    --target-tensile-mpa 3.2 --seeds 3 --workers 2 --max-evals 8 --cache-dir "$out/cache" --h5 "$out/lab.h5" \
     --json > "$out/lab.json" 2> "$out/lab.log" || true
   python3 - "$out/lab.json" <<'PY'
 import json, sys

@@ -66,7 +66,7 @@ calibrate_row() {  # mix sdev_percent first_seed
     echo "-- $(date -u +%T) $mix, bond sdev $sdev %, seeds $first-$((first + SEEDS - 1))" | tee -a "$LOG" >&2
     local rc=0
     nice -n "$NICE" "$DEMCAL" calibrate --mix "$mix" --seeds "$SEEDS" --first-seed "$first" --sdev-fraction "$frac" \
-      --start estimator --tol "$TOL" --resolution "$RESOLUTION" --threads "$THREADS" --h5 "$OUT/history/$id.h5" \
+      --start estimator --tol "$TOL" --resolution "$RESOLUTION" --workers "$THREADS" --h5 "$OUT/history/$id.h5" \
       --cache-dir "$OUT/cache" --json $EXTRA >"$json.tmp" 2>>"$LOG" || rc=$?
     if [ "$rc" -ne 0 ] && [ "$rc" -ne 3 ]; then echo "calibration of $mix at sdev $sdev % failed (exit $rc); see $LOG" >&2; exit 1; fi
     mv "$json.tmp" "$json"

@@ -18,8 +18,9 @@ std::string flag_value(const py::handle& v, const std::string& flag) {
     return std::string(buf, r.ptr);
   }
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
-  if (py::hasattr(v, "__index__")) return py::str(py::int_(v)).cast<std::string>();  // numpy integers
-  if (py::hasattr(v, "__float__") && !py::hasattr(v, "__fspath__")) return flag_value(py::float_(v), flag);
+  const auto obj = py::reinterpret_borrow<py::object>(v);
+  if (py::hasattr(v, "__index__")) return py::str(py::int_(obj)).cast<std::string>();  // numpy integers
+  if (py::hasattr(v, "__float__") && !py::hasattr(v, "__fspath__")) return flag_value(py::float_(obj), flag);
   // os.PathLike (pathlib.Path)
   if (py::hasattr(v, "__fspath__")) return v.attr("__fspath__")().cast<std::string>();
   throw py::type_error(flag + ": expected a number, a string or a path, got " +

@@ -9,6 +9,8 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <filesystem>
+#include <list>
 
 #include <string>
 #include <vector>
@@ -94,7 +96,7 @@ PYBIND11_MODULE(demcal, m) {
   demcal::cli::CommandContext ctx;
   demcal::cli::build_app(app, ctx);
   auto doc = [&](const std::vector<std::string>& c, const std::string& returns) {
-    static std::vector<std::string> keep;  // pybind11 keeps the pointer
+    static std::list<std::string> keep;  // pybind11 keeps the pointer: a list never moves its strings
     keep.push_back(demcal::python::doc_of(app, c, returns));
     return keep.back().c_str();
   };
