@@ -71,12 +71,12 @@ py::object to_python(const nlohmann::json& j) {
     case nlohmann::json::value_t::array: {
       py::list l;
       for (const auto& x : j) l.append(to_python(x));
-      return std::move(l);
+      return l;
     }
     case nlohmann::json::value_t::object: {
       py::dict d;
       for (const auto& [k, v] : j.items()) d[py::str(k)] = to_python(v);
-      return std::move(d);
+      return d;
     }
     default: return py::none();
   }
@@ -86,7 +86,7 @@ py::object to_numpy(const cli::CapturedArray& a) {
   std::vector<py::ssize_t> shape(a.shape.begin(), a.shape.end());
   py::array_t<double> out(shape);
   std::copy(a.data.begin(), a.data.end(), out.mutable_data());
-  return std::move(out);
+  return out;
 }
 
 }  // namespace demcal::python
