@@ -19,6 +19,7 @@ int main() {
   g.geometry.width_m = g.geometry.height_m = 0.05;
   g.target_particles = 250;
   g.seed = 1;
+  g.threads = 1;  // one OpenMP thread: quick on a busy machine, and results do not depend on it
   const dem::Packing packing = dem::generate_packing(mix.fractions, g);
   double peak[2];
   const double sigma_mpa[2] = {5.0, 20.0};
