@@ -68,3 +68,17 @@ add_executable(fuzz_readers fuzz/readers_fuzz.cpp)
 target_link_libraries(fuzz_readers PRIVATE dem::calib dem::estimator demcal_warnings)
 add_test(NAME fuzz.readers COMMAND fuzz_readers ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus --iterations 600 --seconds 45)
 set_tests_properties(fuzz.readers PROPERTIES LABELS fast TIMEOUT 120)
+dem_test(cli/interface_cli dem::io nlohmann_json::nlohmann_json)
+
+# The Python module with the system Python (issue 15): unittest, no pytest.
+if(TARGET demcal_python)
+  add_test(NAME python_module COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_demcal.py)
+  add_test(NAME python_grainlearning_example
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/python/grainlearning_style.py --mix "Light N"
+                   --particles 250 --size-mm 50 --seeds 1 --batch 3 --iterations 2 --workers 2
+                   --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/python_example_cache)
+  set_tests_properties(python_module python_grainlearning_example PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DEMCAL_BINARY=$<TARGET_FILE:demcal>")
+  set_tests_properties(python_grainlearning_example PROPERTIES PASS_REGULAR_EXPRESSION "Light N: sigma_pb = [0-9.]+ MPa")
+endif()
+dem_test(cli/quickstart_cli dem::io nlohmann_json::nlohmann_json)

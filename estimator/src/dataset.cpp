@@ -42,9 +42,9 @@ Dataset from_table(dem::CsvTable table) {
     if (const auto [it, fresh] = first_line.emplace(o.name, o.line); !fresh)
       table.fail(r, c_name, "duplicated mix name \"" + o.name + "\" (first on line " + std::to_string(it->second) + ")");
     const auto agg = dem::parse_aggregate(table.text(r, c_agg));
-    if (!agg) table.fail(r, c_agg, "unknown aggregate '" + table.text(r, c_agg) + "' (expected gravel|crushed|lightweight)");
+    if (!agg) table.fail(r, c_agg, "unknown aggregate '" + table.text(r, c_agg) + "' (expected " + dem::kAggregateChoices + ")");
     const auto grad = dem::parse_grading(table.text(r, c_grad));
-    if (!grad) table.fail(r, c_grad, "unknown grading '" + table.text(r, c_grad) + "' (expected A|C|N)");
+    if (!grad) table.fail(r, c_grad, "unknown grading '" + table.text(r, c_grad) + "' (expected " + dem::kGradingChoices + ")");
     o.input.aggregate = *agg;
     o.input.grading = *grad;
     o.input.density_kg_m3 = table.in_range(r, c_rho, dem::validate::kDensityKgM3);
