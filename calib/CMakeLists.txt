@@ -12,6 +12,7 @@ add_library(demcal_calib
   src/savings.cpp
   src/properties.cpp
   src/properties_h5.cpp
+  src/validate.cpp
   src/study/parameter.cpp
   src/study/runs.cpp
   src/study/output.cpp

@@ -11,5 +11,6 @@ add_executable(demcal
   commands/sweep.cpp
   commands/sensitivity.cpp
   commands/convergence.cpp
+  commands/validate.cpp
 )
 target_link_libraries(demcal PRIVATE dem::util dem::core dem::io dem::estimator dem::plot dem::calib CLI11::CLI11 nlohmann_json::nlohmann_json demcal_warnings)

@@ -23,5 +23,6 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx);
 void add_sweep_command(CLI::App& app, CommandContext& ctx);
 void add_sensitivity_command(CLI::App& app, CommandContext& ctx);
 void add_convergence_command(CLI::App& app, CommandContext& ctx);
+void add_validate_command(CLI::App& app, CommandContext& ctx);
 
 }  // namespace demcal::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   demcal::cli::add_sweep_command(app, ctx);
   demcal::cli::add_sensitivity_command(app, ctx);
   demcal::cli::add_convergence_command(app, ctx);
+  demcal::cli::add_validate_command(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,6 +14,7 @@ add_library(demcal_estimator
   src/discover.cpp
   src/synthetic.cpp
   src/study.cpp
+  src/residual_search.cpp
 )
 add_library(dem::estimator ALIAS demcal_estimator)
 target_include_directories(demcal_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -213,6 +213,42 @@ dem::lab::DirectTensionOptions tension_from(const json& j) {
   return t;
 }
 
+json bending_json(const dem::lab::BendingOptions& b) {
+  return {{"layout", std::string(dem::lab::to_string(b.layout))},
+          {"span_m", b.span_m},
+          {"roller_radius_m", b.roller_radius_m},
+          {"roller_friction", b.roller_friction},
+          {"fibre_strain_rate_per_s", b.fibre_strain_rate_per_s},
+          {"stop_fraction", b.stop_fraction},
+          {"max_fibre_strain", b.max_fibre_strain},
+          {"time_step_safety", b.time_step_safety},
+          {"sample_every_steps", b.sample_every_steps},
+          {"bond_seed", b.bond_seed},
+          {"threads", b.threads},
+          {"keep_final_state", b.keep_final_state},
+          {"measure_spheres", b.measure_spheres}};
+}
+
+dem::lab::BendingOptions bending_from(const json& j) {
+  dem::lab::BendingOptions b;
+  const std::string layout = j.at("layout");
+  b.layout = layout == dem::lab::to_string(dem::lab::BendingLayout::FourPoint) ? dem::lab::BendingLayout::FourPoint
+                                                                               : dem::lab::BendingLayout::ThreePoint;
+  b.span_m = j.at("span_m");
+  b.roller_radius_m = j.at("roller_radius_m");
+  b.roller_friction = j.at("roller_friction");
+  b.fibre_strain_rate_per_s = j.at("fibre_strain_rate_per_s");
+  b.stop_fraction = j.at("stop_fraction");
+  b.max_fibre_strain = j.at("max_fibre_strain");
+  b.time_step_safety = j.at("time_step_safety");
+  b.sample_every_steps = j.at("sample_every_steps");
+  b.bond_seed = j.at("bond_seed");
+  b.threads = j.at("threads");
+  b.keep_final_state = j.at("keep_final_state");
+  b.measure_spheres = j.at("measure_spheres");
+  return b;
+}
+
 LabTest lab_test_from(const json& j) {
   const auto t = parse_lab_test(j.get<std::string>());
   if (!t) throw dem::InputError("task JSON: unknown test '" + j.get<std::string>() + "'");
@@ -434,6 +470,16 @@ void run_dem_brazilian(const UcsTask& t, const dem::Packing& packing, int thread
   out.strain_at_peak = r.diameter_m > 0.0 ? r.displacement_at_peak_m / r.diameter_m : 0.0;
 }
 
+void run_dem_bending(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
+  dem::lab::BendingOptions o = t.bending;
+  o.threads = threads;
+  o.progress = nullptr;
+  o.keep_final_state = false;
+  const dem::lab::BendingResult r = dem::lab::run_bending(packing, t.density_kg_m3, t.material, o);
+  copy_common(r, r.flexural_strength_pa, out);
+  out.strain_at_peak = r.span_m > 0.0 ? 6.0 * r.height_m * r.deflection_at_peak_m / (r.span_m * r.span_m) : 0.0;
+}
+
 void run_dem_tension(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
   dem::lab::DirectTensionOptions o = t.tension;
   o.threads = threads;
@@ -459,6 +505,7 @@ std::optional<LabTest> parse_lab_test(std::string_view s) {
   if (s == "uniaxial") return LabTest::Uniaxial;
   if (s == "brazilian") return LabTest::Brazilian;
   if (s == "tension") return LabTest::DirectTension;
+  if (s == "bending") return LabTest::Bending;
   return std::nullopt;
 }
 
@@ -467,6 +514,7 @@ std::string_view to_string(LabTest t) {
     case LabTest::Uniaxial: return "uniaxial";
     case LabTest::Brazilian: return "brazilian";
     case LabTest::DirectTension: return "tension";
+    case LabTest::Bending: return "bending";
   }
   return "?";
 }
@@ -532,8 +580,9 @@ std::vector<UcsTask> seeded_tasks(const UcsTask& prototype, std::uint64_t first_
   for (std::size_t k = 0; k < count; ++k) {
     UcsTask t = prototype;
     t.genesis.seed = first_seed + k;
-    t.uniaxial.bond_seed = t.brazilian.bond_seed = t.tension.bond_seed = first_seed + k;
-    t.genesis.threads = t.uniaxial.threads = t.brazilian.threads = t.tension.threads = 1;
+    t.uniaxial.bond_seed = t.brazilian.bond_seed = t.tension.bond_seed = t.bending.bond_seed = first_seed + k;
+    t.genesis.threads = t.uniaxial.threads = t.brazilian.threads = t.tension.threads = t.bending.threads = 1;
+    t.bending.progress = nullptr;
     t.genesis.progress = nullptr;
     t.uniaxial.progress = nullptr;
     t.brazilian.progress = nullptr;
@@ -571,6 +620,7 @@ UcsOutcome run_ucs_task(const UcsTask& t, int threads) noexcept {
         case LabTest::Uniaxial: run_dem_uniaxial(t, found.packing, threads, out); break;
         case LabTest::Brazilian: run_dem_brazilian(t, found.packing, threads, out); break;
         case LabTest::DirectTension: run_dem_tension(t, found.packing, threads, out); break;
+        case LabTest::Bending: run_dem_bending(t, found.packing, threads, out); break;
       }
     }
     out.ucs_seconds = seconds_since(t1);
@@ -596,6 +646,7 @@ std::string to_json(const UcsTask& t) {
                {"uniaxial", uniaxial_json(t.uniaxial)},
                {"brazilian", brazilian_json(t.brazilian)},
                {"tension", tension_json(t.tension)},
+               {"bending", bending_json(t.bending)},
                {"cache_dir", t.cache_dir.string()},
                {"backend", std::string(to_string(t.backend))},
                {"standin", standin_json(t.standin)}});
@@ -614,6 +665,7 @@ UcsTask task_from_json(std::string_view text) {
     t.uniaxial = uniaxial_from(j.at("uniaxial"));
     t.brazilian = brazilian_from(j.at("brazilian"));
     t.tension = tension_from(j.at("tension"));
+    if (j.contains("bending")) t.bending = bending_from(j.at("bending"));  // absent in tasks written before it
     t.cache_dir = j.at("cache_dir").get<std::string>();
     const auto b = parse_backend(j.at("backend").get<std::string>());
     if (!b) throw dem::InputError("task JSON: unknown backend");

@@ -65,6 +65,8 @@ struct DiscoverArgs {
   std::vector<std::string> columns;
   std::vector<std::string> exclude;
   bool no_derived = false;
+  bool no_class_effects = false;
+  std::string group_by;
   std::string plot_dir;
 };
 
@@ -107,8 +109,33 @@ json effect_json(const est::AddedEffect& e) {
     j["parameter"] = e.parameter_names[0];
     j["x_ref"] = e.candidate.form == est::EffectForm::PowerLaw ? std::get<est::PowerLawFactor>(e.candidate.factor).x_ref
                                                                : std::get<est::ExponentialFactor>(e.candidate.factor).x_ref;
+    j["within"] = nullptr;
+    if (const auto* w = e.candidate.within()) {
+      j["within"] = {{"column", w->column}, {"level", w->level}};
+    }
   }
   return j;
+}
+
+json rivals_json(const est::SelectionStep& s, const std::vector<est::Candidate>& cands) {
+  json out = json::array();
+  for (const auto& rv : s.rivals)
+    out.push_back({{"column", cands[rv.candidate].column},
+                   {"form", est::to_string(cands[rv.candidate].form)},
+                   {"label", cands[rv.candidate].label()},
+                   {"coefficient", rv.coefficient},
+                   {"p_adjusted", jnum(rv.p_adjusted)},
+                   {"p_f", jnum(rv.p_f)},
+                   {"loo_after", jopt(rv.loo_after)},
+                   {"loo_gain", jnum(rv.loo_gain)},
+                   {"loo_sq_diff_mean", jnum(rv.diff_mean)},
+                   {"loo_sq_diff_se", jnum(rv.diff_se)},
+                   {"t", jnum(rv.t)},
+                   {"t_critical", jnum(rv.t_critical)},
+                   {"residual_correlation", jnum(rv.residual_correlation)},
+                   {"rows_needed", rv.rows_needed},
+                   {"advice", rv.advice}});
+  return out;
 }
 
 json discover_json(const est::DiscoverReport& r, const std::vector<std::string>& plots) {
@@ -127,6 +154,8 @@ json discover_json(const est::DiscoverReport& r, const std::vector<std::string>&
       {"min_loo_gain", r.options.min_loo_gain},
       {"max_effects", r.max_effects},
       {"seed", r.options.seed}};
+  j["grouping"] = {{"how", r.grouping}, {"groups", r.group_count}, {"group_of_row", r.groups},
+                   {"loo", r.groups.empty() ? "leave one row out" : "leave one group out"}};
   j["base_fixed"] = r.base_fixed;
   j["derived_columns"] = r.derived_columns;
   json skipped = json::array();
@@ -175,6 +204,8 @@ json discover_json(const est::DiscoverReport& r, const std::vector<std::string>&
                       {"loo_after", jopt(sc.loo_after)},
                       {"loo_gain", jnum(sc.loo_gain)},
                       {"coefficient", sc.coefficient},
+                      {"within", c.within() ? json{{"column", c.within()->column}, {"level", c.within()->level}}
+                                            : json(nullptr)},
                       {"eligible", sc.eligible}});
     }
     steps.push_back({{"step", k + 1},
@@ -186,6 +217,10 @@ json discover_json(const est::DiscoverReport& r, const std::vector<std::string>&
                      {"loo_rows", s.loo_rows},
                      {"chosen", s.chosen ? json(cands[*s.chosen].label()) : json(nullptr)},
                      {"decision", s.decision},
+                     {"ambiguous", !s.rivals.empty()},
+                     {"ambiguity", s.ambiguity},
+                     {"compared", s.compared ? json(cands[*s.compared].label()) : json(nullptr)},
+                     {"rivals", rivals_json(s, cands)},
                      {"candidates", list}});
   }
   j["steps"] = steps;
@@ -218,6 +253,8 @@ void print_discover(const est::DiscoverReport& r, const std::vector<std::string>
   }
   if (!no_power.empty()) os << "no power law (values <= 0): " << no_power << '\n';
   for (const auto& n : r.notes) os << "note: " << n << '\n';
+  os << "rows sharing a mix: " << r.grouping
+     << (r.groups.empty() ? "" : "; whole groups are permuted and leave-one-group-out gives the LOO errors") << '\n';
   os << "test: Freedman-Lane residual permutation, min-p over all candidates (family-wise), alpha " << sig(r.options.alpha)
      << "; an effect also needs a leave-one-out gain >= " << pct(r.options.min_loo_gain, 0) << " %; at most "
      << r.max_effects << " effect(s)\n\n";
@@ -255,10 +292,22 @@ void print_discover(const est::DiscoverReport& r, const std::vector<std::string>
     std::vector<std::string> footnotes;
     std::vector<std::size_t> rank_of(cands.size(), 0);
     for (std::size_t i = 0; i < s.scores.size(); ++i) rank_of[s.scores[i].candidate] = i + 1;
+    std::size_t class_shown = 0, class_hidden = 0;
     for (std::size_t i = 0; i < s.scores.size(); ++i) {
       const auto& sc = s.scores[i];
       const auto& c = cands[sc.candidate];
       const bool testable = sc.status == est::CandidateStatus::Testable;
+      // Class-restricted candidates: the ten best testable ones, the chosen one and its rivals.
+      if (c.within()) {
+        bool keep = testable && !sc.same_fit_as && class_shown < 10;
+        if (s.chosen && *s.chosen == sc.candidate) keep = true;
+        for (const auto& rv : s.rivals) keep = keep || rv.candidate == sc.candidate;
+        if (!keep) {
+          ++class_hidden;
+          continue;
+        }
+        ++class_shown;
+      }
       std::string coef;
       for (const double v : sc.coefficient) coef += (coef.empty() ? "" : " ") + sig(v, 3);
       std::string status;
@@ -280,6 +329,9 @@ void print_discover(const est::DiscoverReport& r, const std::vector<std::string>
                         testable ? coef : "-", status});
     }
     os << t.render();
+    if (class_hidden > 0)
+      os << "(" << class_hidden << " more class-restricted candidates not shown: weaker, not testable or the same fit; "
+         << "--json lists all)\n";
     std::size_t testable = 0, distinct = 0;
     for (const auto& sc : s.scores)
       if (sc.status == est::CandidateStatus::Testable) {
@@ -292,8 +344,15 @@ void print_discover(const est::DiscoverReport& r, const std::vector<std::string>
     if (!r.derived_columns.empty()) os << "* derived grading descriptor. ";
     os << "q: parameters; R2 on model: share of the covariate the model's columns already explain; "
           "p perm: family-wise (all candidates); = #k: the same fit as candidate #k.\n";
+    if (footnotes.size() > 20) {
+      const std::size_t more = footnotes.size() - 20;
+      footnotes.resize(20);
+      footnotes.push_back("(" + std::to_string(more) + " more not-testable candidates; --json lists all)");
+    }
     for (const auto& f : footnotes) os << f << '\n';
-    os << s.decision << "\n\n";
+    os << s.decision << "\n";
+    for (const auto& line : est::ambiguity_lines(r, k)) os << line << '\n';
+    os << '\n';
   }
 
   os << "Effects added\n";
@@ -384,6 +443,8 @@ int run_discover(const DiscoverArgs& a) {
   o.columns = a.columns;
   o.exclude = a.exclude;
   o.derived_descriptors = !a.no_derived;
+  o.class_effects = !a.no_class_effects;
+  o.group_by = a.group_by;
   const est::DiscoverReport report = est::discover(data, o);
   const auto plots = a.plot_dir.empty() ? std::vector<std::string>{} : write_plots(report, a.plot_dir);
   if (a.json) print_json(discover_json(report, plots));
@@ -427,6 +488,7 @@ struct StudyArgs {
   double alpha = 0.05;
   std::size_t permutations = 999;
   bool json = false;
+  bool no_class_effects = false;
   std::vector<std::string> scenarios;
 };
 
@@ -441,6 +503,7 @@ json scenario_json(const est::ScenarioResult& s) {
           {"detection_rate", jnum(s.detection_rate())},
           {"wrong_column_rate", s.wrong_column_rate()},
           {"right_form_rate", jnum(s.right_form_rate())},
+          {"right_class_rate", jnum(s.right_class_rate())},
           {"wrong_columns", s.wrong_columns},
           {"coefficient_ratio_mean", jnum(s.coefficient_ratio_mean())},
           {"coefficient_abs_rel_error_mean", jnum(s.coefficient_abs_rel_error_mean())},
@@ -458,26 +521,29 @@ int run_study(const StudyArgs& a) {
   o.alpha = a.alpha;
   o.permutations = a.permutations;
   o.scenarios = a.scenarios;
+  o.class_effects = !a.no_class_effects;
   o.progress = [](const std::string& line) { std::cerr << line << std::endl; };
   const est::StudyReport r = est::run_study(o);
   if (a.json) {
     json scen = json::array();
     for (const auto& s : r.scenarios) scen.push_back(scenario_json(s));
     print_json({{"draws", a.draws}, {"seed", a.seed}, {"alpha", a.alpha}, {"permutations", a.permutations},
+                {"class_effects", o.class_effects},
                 {"scenarios", scen}, {"elapsed_s", r.elapsed_s}});
     return 0;
   }
   std::cout << "Discover study: " << a.draws << " draws per scenario, seed " << a.seed << ", alpha " << sig(a.alpha)
             << ", " << a.permutations << " permutations (exact for n <= 8)\n";
   TextTable t;
-  t.header = {"scenario", "rows", "p perm <= alpha %", "anything added %", "right column %", "wrong column %", "right form %",
+  t.header = {"scenario", "rows", "p perm <= alpha %", "anything added %", "right column %", "wrong column %", "right form %", "right class %",
               "k_hat/k_true", "|k_hat-k|/|k|", "CI95 covers k %", "LOO before -> after %"};
   for (const auto& s : r.scenarios) {
     const bool hidden = s.hidden;
     t.rows.push_back({s.name, std::to_string(s.min_rows) + "-" + std::to_string(s.max_rows),
                       pct(s.significant_rate(), 1), pct(s.any_added_rate(), 1),
                       hidden ? pct(s.detection_rate(), 1) : "-", pct(s.wrong_column_rate(), 1),
-                      hidden ? pct(s.right_form_rate(), 1) : "-", hidden ? sig(s.coefficient_ratio_mean(), 3) : "-",
+                      hidden ? pct(s.right_form_rate(), 1) : "-", hidden ? pct(s.right_class_rate(), 1) : "-",
+                      hidden ? sig(s.coefficient_ratio_mean(), 3) : "-",
                       hidden ? pct(s.coefficient_abs_rel_error_mean(), 1) : "-", hidden ? pct(s.ci95_coverage(), 1) : "-",
                       pct(s.before_loo_mean, 2) + " -> " + pct(s.after_loo_mean, 2)});
   }
@@ -513,6 +579,11 @@ void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx) {
   cmd->add_option("--columns", d->columns, "only these candidate columns (comma separated)")->delimiter(',');
   cmd->add_option("--exclude", d->exclude, "columns not to search (comma separated)")->delimiter(',');
   cmd->add_flag("--no-derived", d->no_derived, "do not derive fines_pct, d50_mm, dmax_mm from frac_* columns");
+  cmd->add_option("--group-by", d->group_by,
+                  "rows sharing this column's value are one exchangeable block (whole-block permutations, "
+                  "leave-one-group-out); 'none': rows independent (default: rows of the same mix, if any repeat)");
+  cmd->add_flag("--no-class-effects", d->no_class_effects,
+                "do not search power laws / exponentials confined to one class (e.g. aggregate=lightweight)");
   cmd->add_option("--plot-dir", d->plot_dir, "write residual_vs_<column>.png here");
   cmd->callback([d, &ctx] { ctx.exit_code = run_discover(*d); });
 
@@ -524,7 +595,8 @@ void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx) {
   syn->add_option("--seed", s->seed, "seed");
   syn->add_option("--noise", s->noise, "lognormal noise sigma on sigma_pb (0.02 = 2 %)")->check(CLI::Range(0.0, 0.5));
   syn->add_option("--hidden", s->hidden,
-                  "column:form:coefficient, e.g. w_c_ratio:power:-0.6 or age_days:exp:0.004 (default: none)");
+                  "column:form:coefficient[@class_column=level], e.g. w_c_ratio:power:-0.6, age_days:exp:0.004 or "
+                  "age_days:power:-0.3@aggregate=crushed (acts in that class only; default: none)");
   syn->add_flag("--table2-design", s->table2_design, "the seven Table 2 mixes (rows = 7) instead of a random design");
   syn->callback([s, &ctx] { ctx.exit_code = run_synthesize(*s); });
 
@@ -537,6 +609,7 @@ void add_discover_commands(CLI::App& estimator_cmd, CommandContext& ctx) {
   study->add_option("--permutations", st->permutations, "Monte Carlo permutations per step")->check(CLI::Range(19, 1000000));
   study->add_option("--scenarios", st->scenarios, "only these scenarios (comma separated)")->delimiter(',');
   study->add_flag("--json", st->json, "print exactly one JSON object to stdout");
+  study->add_flag("--no-class-effects", st->no_class_effects, "discover without the class-restricted candidates");
   study->callback([st, &ctx] { ctx.exit_code = run_study(*st); });
 }
 

@@ -64,6 +64,52 @@ ColumnKind classify(const Dataset& data, std::size_t col) {
   return k;
 }
 
+// Effects confined to one class (list_candidates, class_effects): every numeric candidate column
+// inside every level of aggregate, grading and the text candidate columns.
+void add_class_candidates(const Dataset& data, CandidateList& out) {
+  const dem::CsvTable& t = data.table;
+  std::vector<std::string> class_columns = {std::string(kAggregateColumn), std::string(kGradingColumn)};
+  std::vector<const Candidate*> numeric;
+  for (const auto& c : out.candidates) {
+    if (c.form == EffectForm::Category) class_columns.push_back(c.column);
+    else if (c.form == EffectForm::Exponential) numeric.push_back(&c);  // one per numeric column
+  }
+  std::vector<Candidate> added;
+  for (const auto& cc : class_columns) {
+    const auto text = data.text_column(cc);
+    std::vector<std::string> levels;
+    for (const auto& v : text)
+      if (std::find(levels.begin(), levels.end(), v) == levels.end()) levels.push_back(v);
+    for (const auto& level : levels) {
+      std::vector<std::size_t> rows;
+      for (std::size_t r = 0; r < text.size(); ++r)
+        if (text[r] == level) rows.push_back(r);
+      if (rows.size() < kMinClassRows || rows.size() == text.size()) continue;
+      for (const Candidate* x : numeric) {
+        const std::size_t col = *t.column(x->column);
+        std::vector<double> v;
+        for (const std::size_t r : rows) v.push_back(*dem::parse_number(t.text(r, col)));
+        std::vector<double> distinct = v;
+        std::sort(distinct.begin(), distinct.end());
+        distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+        if (distinct.size() < kMinClassRows) continue;
+        const ClassRestriction within{cc, level};
+        if (distinct.front() > 0.0) {
+          double log_sum = 0.0;
+          for (const double a : v) log_sum += std::log(a);
+          const double geo = std::exp(log_sum / static_cast<double>(v.size()));
+          added.push_back({x->column, EffectForm::PowerLaw, PowerLawFactor{x->column, geo, within}, 1, x->derived});
+        }
+        double sum = 0.0;
+        for (const double a : v) sum += a;
+        added.push_back({x->column, EffectForm::Exponential,
+                         ExponentialFactor{x->column, sum / static_cast<double>(v.size()), within}, 1, x->derived});
+      }
+    }
+  }
+  for (auto& c : added) out.candidates.push_back(std::move(c));
+}
+
 }  // namespace
 
 std::string_view to_string(EffectForm form) {
@@ -93,13 +139,23 @@ std::string_view to_string(CandidateStatus status) {
   return "?";
 }
 
+const ClassRestriction* restriction(const ExtraFactor& factor) {
+  if (const auto* p = std::get_if<PowerLawFactor>(&factor)) return p->within ? &*p->within : nullptr;
+  if (const auto* e = std::get_if<ExponentialFactor>(&factor)) return e->within ? &*e->within : nullptr;
+  return nullptr;
+}
+
+const ClassRestriction* Candidate::within() const { return restriction(factor); }
+
 std::string Candidate::label() const {
+  std::string in;
+  if (const auto* w = within()) in = " in " + w->column + "=" + w->level;
   switch (form) {
     case EffectForm::PowerLaw:
-      return "(" + column + "/" + short_number(std::get<PowerLawFactor>(factor).x_ref) + ")^k";
+      return "(" + column + "/" + short_number(std::get<PowerLawFactor>(factor).x_ref) + ")^k" + in;
     case EffectForm::Exponential: {
       const double ref = std::get<ExponentialFactor>(factor).x_ref;
-      return "exp(k*(" + column + (ref < 0.0 ? "+" : "-") + short_number(std::abs(ref)) + "))";
+      return "exp(k*(" + column + (ref < 0.0 ? "+" : "-") + short_number(std::abs(ref)) + "))" + in;
     }
     case EffectForm::Category: return "m[" + column + "]";
   }
@@ -107,7 +163,8 @@ std::string Candidate::label() const {
 }
 
 CandidateList list_candidates(const Dataset& data, std::span<const std::string> columns,
-                              std::span<const std::string> derived, std::span<const std::string> exclude) {
+                              std::span<const std::string> derived, std::span<const std::string> exclude,
+                              bool class_effects) {
   const dem::CsvTable& t = data.table;
   const bool explicit_list = !columns.empty();
   std::vector<std::string> names;
@@ -155,14 +212,14 @@ CandidateList list_candidates(const Dataset& data, std::span<const std::string> 
         double log_sum = 0.0;
         for (const double v : kind.values) log_sum += std::log(v);
         const double geo_mean = std::exp(log_sum / static_cast<double>(kind.values.size()));
-        out.candidates.push_back({name, EffectForm::PowerLaw, PowerLawFactor{name, geo_mean}, 1, is_derived});
+        out.candidates.push_back({name, EffectForm::PowerLaw, PowerLawFactor{name, geo_mean, std::nullopt}, 1, is_derived});
       } else {
         out.skipped.push_back({name + " (power law)", "has values <= 0 (min " + short_number(*lo) + ")"});
       }
       double sum = 0.0;
       for (const double v : kind.values) sum += v;
       const double mean = sum / static_cast<double>(kind.values.size());
-      out.candidates.push_back({name, EffectForm::Exponential, ExponentialFactor{name, mean}, 1, is_derived});
+      out.candidates.push_back({name, EffectForm::Exponential, ExponentialFactor{name, mean, std::nullopt}, 1, is_derived});
     } else {
       if (kind.levels.size() < 2) {
         skip("constant (every row '" + kind.levels.front() + "')");
@@ -176,6 +233,7 @@ CandidateList list_candidates(const Dataset& data, std::span<const std::string> 
           {name, EffectForm::Category, CategoryFactor{name, kind.levels}, kind.levels.size() - 1, is_derived});
     }
   }
+  if (class_effects) add_class_candidates(data, out);
   if (out.candidates.empty()) {
     std::string why;
     for (const auto& s : out.skipped) why += (why.empty() ? "" : "; ") + s.column + ": " + s.reason;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "dem/error.hpp"
@@ -23,6 +24,23 @@ struct Overloaded : Ts... {
 };
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
+
+// Which rows a (possibly) class-restricted factor acts on; InputError when the class has no row.
+std::vector<bool> class_rows(const Dataset& data, const std::optional<ClassRestriction>& within) {
+  std::vector<bool> inside(data.size(), true);
+  if (!within) return inside;
+  const auto text = data.text_column(within->column);
+  std::size_t count = 0;
+  for (std::size_t r = 0; r < text.size(); ++r) count += (inside[r] = text[r] == within->level) ? 1 : 0;
+  if (count == 0)
+    throw dem::InputError(dem::location(data.source, data.table.header_line, within->column) + ": no row has the level '" +
+                          within->level + "'");
+  return inside;
+}
+
+std::string class_suffix(const std::optional<ClassRestriction>& within) {
+  return within ? "_in_" + within->column + "_" + within->level : std::string();
+}
 
 }  // namespace
 
@@ -88,14 +106,22 @@ BoundModel bind_model(const ModelSpec& spec, const Dataset& data) {
                    [&](const PowerLawFactor& f) {
                      if (!(f.x_ref > 0.0))
                        throw dem::InputError("power-law factor on '" + f.column + "': x_ref must be > 0");
-                     const auto x = data.numeric_column(f.column, true);
-                     for (std::size_t r = 0; r < x.size(); ++r) m.rows[r].extra.push_back(x[r]);
-                     m.parameters.push_back({"k_pow_" + f.column, "-", 0.0, Scale::Linear});
+                     const auto inside = class_rows(data, f.within);
+                     const auto x = data.numeric_column(f.column, !f.within);
+                     for (std::size_t r = 0; r < x.size(); ++r) {
+                       if (inside[r] && !(x[r] > 0.0))
+                         data.table.fail(r, data.table.require_column(f.column), "must be > 0 for a power law");
+                       m.rows[r].extra.push_back(inside[r] ? x[r] : std::numeric_limits<double>::quiet_NaN());
+                     }
+                     m.parameters.push_back({"k_pow_" + f.column + class_suffix(f.within), "-", 0.0, Scale::Linear});
                    },
                    [&](const ExponentialFactor& f) {
+                     const auto inside = class_rows(data, f.within);
                      const auto x = data.numeric_column(f.column, false);
-                     for (std::size_t r = 0; r < x.size(); ++r) m.rows[r].extra.push_back(x[r]);
-                     m.parameters.push_back({"k_exp_" + f.column, "1/unit of " + f.column, 0.0, Scale::Linear});
+                     for (std::size_t r = 0; r < x.size(); ++r)
+                       m.rows[r].extra.push_back(inside[r] ? x[r] : std::numeric_limits<double>::quiet_NaN());
+                     m.parameters.push_back(
+                         {"k_exp_" + f.column + class_suffix(f.within), "1/unit of " + f.column, 0.0, Scale::Linear});
                    },
                    [&](CategoryFactor& f) {
                      const auto text = data.text_column(f.column);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -70,6 +71,92 @@ LinearModel make_linear_model(const Eigen::MatrixXd& free_jacobian, const Eigen:
   return m;
 }
 
+std::vector<std::optional<double>> loo_group_residuals(const Eigen::VectorXd& residual, const Eigen::MatrixXd& q,
+                                                      const std::vector<std::size_t>& groups) {
+  const auto n = residual.size();
+  if (groups.empty()) return loo_log_residuals(residual, q.rowwise().squaredNorm());
+  std::vector<std::optional<double>> out(static_cast<std::size_t>(n));
+  const std::size_t g_count = *std::max_element(groups.begin(), groups.end()) + 1;
+  for (std::size_t g = 0; g < g_count; ++g) {
+    std::vector<Eigen::Index> rows;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (groups[static_cast<std::size_t>(i)] == g) rows.push_back(i);
+    if (rows.empty()) continue;
+    const auto m = static_cast<Eigen::Index>(rows.size());
+    Eigen::MatrixXd qg(m, q.cols());
+    Eigen::VectorXd rg(m);
+    for (Eigen::Index k = 0; k < m; ++k) {
+      qg.row(k) = q.row(rows[static_cast<std::size_t>(k)]);
+      rg(k) = residual(rows[static_cast<std::size_t>(k)]);
+    }
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(m, m) - qg * qg.transpose();
+    // I - H_GG is symmetric positive semi-definite; singular when the other groups cannot predict G.
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(a);
+    if (es.eigenvalues().minCoeff() < kLeverageOneTolerance) continue;
+    const Eigen::VectorXd e = a.ldlt().solve(rg);
+    for (Eigen::Index k = 0; k < m; ++k) out[static_cast<std::size_t>(rows[static_cast<std::size_t>(k)])] = e(k);
+  }
+  return out;
+}
+
+BlockPermuter::BlockPermuter(const std::vector<std::size_t>& groups, std::size_t n, std::uint64_t exact_limit,
+                             std::size_t draws, std::uint64_t seed)
+    : order_(n), rng_(seed, "discover/freedman-lane") {
+  if (groups.empty()) {
+    for (std::size_t i = 0; i < n; ++i) blocks_.push_back({i});
+  } else {
+    const std::size_t g_count = *std::max_element(groups.begin(), groups.end()) + 1;
+    blocks_.resize(g_count);
+    for (std::size_t i = 0; i < n; ++i) blocks_[groups[i]].push_back(i);
+    std::erase_if(blocks_, [](const auto& b) { return b.empty(); });
+  }
+  std::vector<std::size_t> sizes;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const std::size_t sz = blocks_[b].size();
+    auto it = std::find(sizes.begin(), sizes.end(), sz);
+    if (it == sizes.end()) {
+      sizes.push_back(sz);
+      classes_.emplace_back();
+      it = sizes.end() - 1;
+    }
+    classes_[static_cast<std::size_t>(it - sizes.begin())].push_back(b);
+  }
+  std::uint64_t total = 1;
+  for (const auto& c : classes_) {
+    const std::uint64_t f = factorial_capped(c.size(), exact_limit);
+    total = (f > exact_limit || total > exact_limit / f) ? exact_limit + 1 : total * f;
+  }
+  exact_ = total <= exact_limit;
+  count_ = exact_ ? static_cast<std::size_t>(total) : draws;
+  for (const auto& c : classes_) arrangement_.push_back(c);
+}
+
+void BlockPermuter::build_order() {
+  for (std::size_t k = 0; k < classes_.size(); ++k)
+    for (std::size_t j = 0; j < classes_[k].size(); ++j) {
+      const auto& to = blocks_[classes_[k][j]];
+      const auto& from = blocks_[arrangement_[k][j]];
+      for (std::size_t t = 0; t < to.size(); ++t) order_[to[t]] = from[t];
+    }
+}
+
+const std::vector<std::size_t>& BlockPermuter::next() {
+  if (exact_) {
+    if (visited_ > 0)  // odometer over the size classes, each in lexicographic order
+      for (auto& a : arrangement_)
+        if (std::next_permutation(a.begin(), a.end())) break;
+  } else {
+    for (auto& a : arrangement_)
+      for (std::size_t i = a.size() - 1; i > 0; --i) {
+        const auto j = static_cast<std::size_t>(rng_.next() % (i + 1));  // bias < 2^-58, irrelevant here
+        std::swap(a[i], a[j]);
+      }
+  }
+  ++visited_;
+  build_order();
+  return order_;
+}
+
 std::vector<std::optional<double>> loo_log_residuals(const Eigen::VectorXd& residual, const Eigen::VectorXd& leverage) {
   std::vector<std::optional<double>> out(static_cast<std::size_t>(residual.size()));
   for (Eigen::Index i = 0; i < residual.size(); ++i)
@@ -86,12 +173,17 @@ StepScores score_step(const StepInput& in) {
   const double sse0 = m.residual.squaredNorm();
 
   StepScores out;
-  const auto loo0 = loo_log_residuals(m.residual, m.leverage);
+  const auto loo0 = loo_group_residuals(m.residual, m.q, in.groups);
   std::vector<std::size_t> loo_rows;
   for (std::size_t r = 0; r < loo0.size(); ++r)
     if (loo0[r]) loo_rows.push_back(r);
   out.loo_rows = loo_rows.size();
   if (!loo_rows.empty()) out.loo_before = mean_abs_rel(loo0, loo_rows);
+  out.loo_row_index = loo_rows;
+  for (const std::size_t r : loo_rows) out.loo_before_rows.push_back(*loo0[r]);
+  out.loo_after_rows.resize(cands.size());
+  out.residualised.resize(cands.size());
+  out.bases.resize(cands.size());
 
   std::vector<Testable> testable;
   std::vector<Eigen::MatrixXd> bases(cands.size());
@@ -162,7 +254,27 @@ StepScores score_step(const StepInput& in) {
     for (Eigen::Index k = 0; k < beta.size(); ++k)
       s.coefficient.push_back(cands[c].form == EffectForm::Category ? std::exp(beta(k)) : beta(k));
     const Eigen::VectorXd r1 = m.residual - basis * projection;
-    const auto loo1 = loo_log_residuals(r1, h1);
+    std::vector<std::optional<double>> loo1;
+    if (in.groups.empty()) {
+      loo1 = loo_log_residuals(r1, h1);
+    } else {
+      Eigen::MatrixXd q1(n, m.q.cols() + basis.cols());
+      q1 << m.q, basis;
+      loo1 = loo_group_residuals(r1, q1, in.groups);
+      std::vector<std::string> lost;
+      for (const std::size_t r : loo_rows)
+        if (!loo1[r]) lost.push_back(in.row_names[r]);
+      if (!lost.empty()) {
+        s.status = CandidateStatus::DeterminedByOneRow;
+        s.sse_after = s.f_statistic = s.p_f = kNaN;
+        s.coefficient.clear();
+        s.note = "its group alone would fix the effect at " + join(lost) + " (no leave-one-group-out prediction)";
+        out.scores.push_back(std::move(s));
+        continue;
+      }
+    }
+    for (const std::size_t r : loo_rows) out.loo_after_rows[c].push_back(*loo1[r]);
+    out.residualised[c] = z_perp;
     if (!loo_rows.empty()) {
       s.loo_after = mean_abs_rel(loo1, loo_rows);
       s.loo_gain = *s.loo_before > 0.0 ? 1.0 - *s.loo_after / *s.loo_before : kNaN;
@@ -176,6 +288,7 @@ StepScores score_step(const StepInput& in) {
       }
     }
     bases[c] = basis;
+    out.bases[c] = basis;
     if (!s.same_fit_as) testable.push_back({c, basis, static_cast<double>(q), dof, s.p_f});
     out.scores.push_back(std::move(s));
   }
@@ -184,23 +297,13 @@ StepScores score_step(const StepInput& in) {
   // Freedman-Lane: permute the current model's residuals, refit model and candidate, take the
   // smallest p_f over all candidates; the adjusted p of candidate c is the share of orderings whose
   // smallest p_f is at most c's.
-  const std::uint64_t orderings = factorial_capped(static_cast<std::size_t>(n), in.exact_permutation_limit);
-  out.exact = orderings <= in.exact_permutation_limit;
-  out.permutations = out.exact ? static_cast<std::size_t>(orderings) : in.permutations;
-  std::vector<std::size_t> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  dem::Rng rng(in.seed, "discover/freedman-lane");
+  BlockPermuter permuter(in.groups, static_cast<std::size_t>(n), in.exact_permutation_limit, in.permutations, in.seed);
+  out.exact = permuter.exact();
+  out.permutations = permuter.count();
   std::vector<std::size_t> count(testable.size(), 0);
   Eigen::VectorXd v(n);
   for (std::size_t b = 0; b < out.permutations; ++b) {
-    if (out.exact) {
-      if (b > 0) std::next_permutation(order.begin(), order.end());
-    } else {
-      for (std::size_t i = order.size() - 1; i > 0; --i) {
-        const auto j = static_cast<std::size_t>(rng.next() % (i + 1));  // bias < 2^-58, irrelevant here
-        std::swap(order[i], order[j]);
-      }
-    }
+    const auto& order = permuter.next();
     for (Eigen::Index i = 0; i < n; ++i) v(i) = m.residual(static_cast<Eigen::Index>(order[static_cast<std::size_t>(i)]));
     const Eigen::VectorXd u = v - m.q * (m.q.transpose() * v);
     const double uu = u.squaredNorm();

@@ -2,6 +2,9 @@
 #include "estimator/study.hpp"
 
 #include <algorithm>
+#include <array>
+#include <string_view>
+#include <utility>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -29,7 +32,14 @@ struct ScenarioSpec {
   bool table2 = false;
   std::optional<EffectForm> form;  // unset: null
   bool weak = false;               // factor max/min 1.02-1.08 instead of ratio_min-ratio_max
+  bool in_class = false;           // the factor acts in one class only (kClassChoices)
 };
+
+/// The classes a class-restricted hidden effect is planted in: gravel and crushed are 3/7 of the rows
+/// each (levels the base model carries), a cement type about 1/3 (a level it does not carry).
+constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kClassChoices = {{
+    {"aggregate", "gravel"}, {"aggregate", "crushed"}, {"cement_type", "CEM I"}, {"cement_type", "CEM II"},
+    {"cement_type", "CEM III"}}};
 
 ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
   ScenarioResult res;
@@ -45,7 +55,8 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
   const double ratio_max = spec.weak ? kWeakRatioMax : o.ratio_max;
   if (spec.form)
     d << "hidden " << to_string(*spec.form) << " on one of w_c_ratio, age_days, specimen_mm, cement_kg_m3 (factor max/min "
-      << ratio_min << "-" << ratio_max << ")";
+      << ratio_min << "-" << ratio_max << ")"
+      << (spec.in_class ? " inside one class: aggregate gravel|crushed or cement_type CEM I|II|III" : "");
   else
     d << "no hidden effect";
   res.description = d.str();
@@ -63,6 +74,10 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
       const double ratio = rng.uniform(ratio_min, ratio_max);
       const double sign = rng.uniform() < 0.5 ? -1.0 : 1.0;
       so.hidden = HiddenEffect{std::string(cov.name), *spec.form, sign * coefficient_for_ratio(cov, *spec.form, ratio)};
+      if (spec.in_class) {
+        const auto& [col, level] = kClassChoices[static_cast<std::size_t>(rng.next() % kClassChoices.size())];
+        so.hidden->within = ClassRestriction{std::string(col), std::string(level)};
+      }
     }
     const SyntheticTable t = make_synthetic(so);
     DiscoverOptions dopt;
@@ -70,6 +85,7 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
     dopt.min_loo_gain = o.min_loo_gain;
     dopt.permutations = o.permutations;
     dopt.seed = seed;
+    dopt.class_effects = o.class_effects;
     dopt.refit_loo = false;  // the closed form is exact for this model (checked in the tests)
     const DiscoverReport r = discover(t.data, dopt);
 
@@ -87,7 +103,12 @@ ScenarioResult run_scenario(const ScenarioSpec& spec, const StudyOptions& o) {
     for (const auto& e : r.effects) {
       if (so.hidden && e.candidate.column == so.hidden->column) {
         found = true;
-        if (e.candidate.form == so.hidden->form) {
+        const ClassRestriction* w = e.candidate.within();
+        const bool same_class = so.hidden->within ? w && w->column == so.hidden->within->column &&
+                                                        w->level == so.hidden->within->level
+                                                  : !w;
+        if (same_class) ++res.right_class;
+        if (e.candidate.form == so.hidden->form && same_class) {
           ++res.right_form;
           res.recovered.push_back({so.hidden->coefficient, e.coefficient[0], e.ci95[0][0], e.ci95[0][1]});
         }
@@ -114,6 +135,7 @@ double ScenarioResult::significant_rate() const { return share(significant, draw
 double ScenarioResult::detection_rate() const { return hidden ? share(detected, draws) : kNaN; }
 double ScenarioResult::wrong_column_rate() const { return share(wrong_column, draws); }
 double ScenarioResult::right_form_rate() const { return share(right_form, detected); }
+double ScenarioResult::right_class_rate() const { return share(right_class, detected); }
 
 double ScenarioResult::coefficient_ratio_mean() const {
   if (recovered.empty()) return kNaN;
@@ -146,6 +168,7 @@ StudyReport run_study(const StudyOptions& o) {
       {"null", false, std::nullopt},
       {"power_law_table2", true, EffectForm::PowerLaw},
       {"null_table2", true, std::nullopt},
+      {"class_power_law", false, EffectForm::PowerLaw, false, true},
   };
   for (const auto& name : o.scenarios)
     if (std::none_of(specs.begin(), specs.end(), [&](const ScenarioSpec& s) { return s.name == name; })) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "estimator/synthetic.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -62,7 +63,30 @@ double coefficient_for_ratio(const CovariateSpec& c, EffectForm form, double rat
   return form == EffectForm::PowerLaw ? std::log(ratio) / std::log(c.high / c.low) : std::log(ratio) / (c.high - c.low);
 }
 
-HiddenEffect parse_hidden_effect(std::string_view spec) {
+HiddenEffect parse_hidden_effect(std::string_view full) {
+  const auto at = full.find('@');
+  const std::string_view spec = full.substr(0, at);
+  std::optional<ClassRestriction> within;
+  if (at != std::string_view::npos) {
+    const std::string_view cls = full.substr(at + 1);
+    const auto eq = cls.find('=');
+    if (eq == std::string_view::npos)
+      throw dem::InputError("--hidden '" + std::string(full) + "': expected @class_column=level after the coefficient, "
+                            "e.g. age_days:power:-0.3@aggregate=crushed");
+    within = ClassRestriction{std::string(cls.substr(0, eq)), std::string(cls.substr(eq + 1))};
+    const ClassColumnSpec* col = nullptr;
+    for (const auto& c : kSyntheticClassColumns)
+      if (c.name == within->column) col = &c;
+    if (!col)
+      throw dem::InputError("--hidden '" + std::string(full) + "': class column '" + within->column +
+                            "' is not a text column of the generator (aggregate, grading, cement_type)");
+    if (std::find(col->levels.begin(), col->levels.end(), within->level) == col->levels.end()) {
+      std::string known;
+      for (const auto l : col->levels) known += (known.empty() ? "" : ", ") + std::string(l);
+      throw dem::InputError("--hidden '" + std::string(full) + "': '" + within->level + "' is not a level of " +
+                            within->column + " (" + known + ")");
+    }
+  }
   const auto a = spec.find(':');
   const auto b = a == std::string_view::npos ? a : spec.find(':', a + 1);
   if (b == std::string_view::npos)
@@ -77,6 +101,7 @@ HiddenEffect parse_hidden_effect(std::string_view spec) {
   const auto k = dem::parse_number(spec.substr(b + 1));
   if (!k) throw dem::InputError("--hidden '" + std::string(spec) + "': coefficient is not a number");
   h.coefficient = *k;
+  h.within = within;
   return h;
 }
 
@@ -86,6 +111,7 @@ std::string describe(const HiddenEffect& h) {
   os.precision(4);
   if (h.form == EffectForm::PowerLaw) os << "(" << h.column << "/" << ref << ")^" << h.coefficient;
   else os << "exp(" << h.coefficient << "*(" << h.column << "-" << ref << "))";
+  if (h.within) os << " in " << h.within->column << "=" << h.within->level;
   return os.str();
 }
 
@@ -121,7 +147,12 @@ SyntheticTable make_synthetic(const SyntheticOptions& o) {
     const double distractor_n = rng.normal();
     const char* cement = kCementTypes[static_cast<std::size_t>(rng.next() % kCementTypes.size())];
     double factor = 1.0;
-    if (o.hidden)
+    const std::string_view row_class[] = {dem::to_string(cell.aggregate), dem::to_string(cell.grading), cement};
+    bool in_class = true;
+    if (o.hidden && o.hidden->within)
+      for (std::size_t k = 0; k < kSyntheticClassColumns.size(); ++k)
+        if (kSyntheticClassColumns[k].name == o.hidden->within->column) in_class = row_class[k] == o.hidden->within->level;
+    if (o.hidden && in_class)
       for (std::size_t k = 0; k < cov.size(); ++k)
         if (kSyntheticCovariates[k].name == o.hidden->column) factor = hidden_factor(*o.hidden, cov[k]);
     const double pb_pa = base_bond_strength(base.data(), x) * factor * std::exp(o.noise * rng.normal());

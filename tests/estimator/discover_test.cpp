@@ -111,6 +111,10 @@ TEST(Discover, Table2AddsNothingAndRefusesCollinearDescriptors) {
   std::size_t testable = 0, collinear = 0, distinct = 0;
   for (const auto& sc : s.scores) {
     const auto& c = r.candidates.candidates[sc.candidate];
+    if (c.within()) {  // inside one aggregate or grading (3 rows at most): none passes the permutation test
+      if (sc.status == est::CandidateStatus::Testable) EXPECT_GT(sc.p_adjusted, 0.05) << c.label();
+      continue;
+    }
     if (c.column == "dmax_mm") {
       EXPECT_EQ(sc.status, est::CandidateStatus::Collinear);  // Dmax 8 mm only for Light N = the lightweight factor
       ++collinear;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "dem/genesis.hpp"
+#include "dem/lab/bending.hpp"
 #include "dem/lab/brazilian.hpp"
 #include "dem/lab/direct_tension.hpp"
 #include "dem/lab/uniaxial.hpp"
@@ -41,9 +42,10 @@ enum class Backend {
 enum class LabTest {
   Uniaxial,      ///< dem::lab::run_uniaxial: compressive strength, E, nu
   Brazilian,     ///< dem::lab::run_brazilian: sigma_t = 2F / (pi D t) (needs a cylinder packing)
-  DirectTension  ///< dem::lab::run_direct_tension: sigma_t = F / A, E in tension
+  DirectTension,  ///< dem::lab::run_direct_tension: sigma_t = F / A, E in tension
+  Bending         ///< dem::lab::run_bending (needs a prism packing): modulus of rupture (EN 12390-5)
 };
-[[nodiscard]] std::optional<LabTest> parse_lab_test(std::string_view s);  ///< uniaxial|brazilian|tension
+[[nodiscard]] std::optional<LabTest> parse_lab_test(std::string_view s);  ///< uniaxial|brazilian|tension|bending
 [[nodiscard]] std::string_view to_string(LabTest t);
 
 /// Cheap deterministic stand-in for the DEM with a known monotone law (rho = c / sigma_c, kappa =
@@ -97,6 +99,7 @@ struct UcsTask {
   dem::lab::UniaxialOptions uniaxial;         ///< `progress` must be empty; `threads` is set by the executor
   dem::lab::BrazilianOptions brazilian;       ///< LabTest::Brazilian (same rules)
   dem::lab::DirectTensionOptions tension;     ///< LabTest::DirectTension (same rules)
+  dem::lab::BendingOptions bending;           ///< LabTest::Bending (same rules)
   std::filesystem::path cache_dir;            ///< packing cache; empty: no cache (genesis every run)
   Backend backend = Backend::Dem;
   StandInLaw standin;                         ///< used when backend == StandIn
@@ -122,7 +125,7 @@ struct UcsOutcome {
   bool ok = false;
   std::string message;                 ///< why it failed; or a warning (e.g. cache not writable)
   LabTest test = LabTest::Uniaxial;    ///< the test that ran
-  double peak_stress_pa = 0.0;         ///< the test's strength: compressive (uniaxial) or tensile sigma_t
+  double peak_stress_pa = 0.0;         ///< the test's strength: compressive (uniaxial), tensile sigma_t or flexural
   bool peak_found = false;             ///< stopped after a clear peak (not at max strain)
   double strain_at_peak = 0.0;         ///< axial strain; tension: grip opening / gauge; Brazilian: closure / D
   double young_modulus_pa = 0.0;       ///< uniaxial and direct tension (0 for the Brazilian)

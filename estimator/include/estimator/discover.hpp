@@ -77,9 +77,15 @@ struct Candidate {
   ExtraFactor factor;
   std::size_t parameters = 1;  ///< 1, or levels - 1 for a category
   bool derived = false;        ///< a grading descriptor (descriptors.hpp), not a column of the file
-  /// "(d50_mm/4.47)^k", "exp(k*(age_days-40.2))", "m[cement_type]".
+  /// "(d50_mm/4.47)^k", "exp(k*(age_days-40.2))", "m[cement_type]",
+  /// "(age_days/30.1)^k in aggregate=lightweight" (class-restricted).
   [[nodiscard]] std::string label() const;
+  /// The class a power law or exponential is confined to; nullptr for an unrestricted one.
+  [[nodiscard]] const ClassRestriction* within() const;
 };
+
+/// The class of a factor, or nullptr.
+[[nodiscard]] const ClassRestriction* restriction(const ExtraFactor& factor);
 
 struct SkippedColumn {
   std::string column;
@@ -99,9 +105,20 @@ struct CandidateList {
 /// (listed as skipped; a name that is not a column is an InputError). `derived` marks derived columns.
 /// InputError (file:line: field) for a column that mixes numbers and text or has an empty value,
 /// and when no candidate is left ("no candidate columns", listing why each column was skipped).
+///
+/// class_effects adds, for every numeric candidate column x and every level L of a text column
+/// (aggregate, grading, or a text candidate column) with at least kMinClassRows rows, fewer than all,
+/// and at least kMinClassRows distinct x values inside it: a power law (x > 0 in the class) and an
+/// exponential on x confined to the rows of L (model.hpp ClassRestriction), with x_ref the geometric
+/// (power law) or arithmetic (exponential) mean of x inside the class (model.hpp: a shift of the
+/// class's level is then orthogonal to it). One parameter, k.
 [[nodiscard]] CandidateList list_candidates(const Dataset& data, std::span<const std::string> columns = {},
                                             std::span<const std::string> derived = {},
-                                            std::span<const std::string> exclude = {});
+                                            std::span<const std::string> exclude = {}, bool class_effects = false);
+
+/// Rows and distinct values a class needs before an effect inside it is listed: a slope through
+/// three points leaves one degree of freedom inside the class.
+inline constexpr std::size_t kMinClassRows = 3;
 
 enum class CandidateStatus {
   Testable,
@@ -132,6 +149,28 @@ struct CandidateScore {
   bool eligible = false;
 };
 
+/// A candidate the data cannot tell from the chosen one (ambiguity report). Criterion: the paired
+/// difference of the two models' squared leave-one-out ln residuals, d_i = e_rival,i^2 - e_chosen,i^2
+/// over the step's LOO rows, has a mean inside t_0.975(m - 1) standard errors of zero (the paired
+/// form of Vuong's 1989 test for non-nested models, on out-of-sample errors so that a second
+/// parameter buys nothing by itself). Inside that band the data do not say which one predicts better.
+struct Rival {
+  std::size_t candidate = 0;
+  double p_f = 1.0, p_adjusted = 1.0;
+  std::optional<double> loo_after;
+  double loo_gain = 0.0;
+  std::vector<double> coefficient;
+  double diff_mean = 0.0;  ///< mean of d_i (ln units squared); > 0: the chosen one predicts better
+  double diff_se = 0.0;    ///< its standard error
+  double t = 0.0;          ///< diff_mean / diff_se
+  double t_critical = 0.0; ///< t_0.975(m - 1)
+  /// Correlation of the two candidates' columns once the model's columns are removed (one-parameter
+  /// pairs; NaN otherwise).
+  double residual_correlation = 0.0;
+  std::size_t rows_needed = 0;  ///< rows of this design for a 95 % separation if d_i's mean holds (0: not estimable)
+  std::string advice;           ///< what data would tell them apart
+};
+
 struct SelectionStep {
   std::size_t model_parameters = 0;  ///< free parameters of the model the step starts from
   double sse_before = 0.0;           ///< its sum of ln(pred/meas)^2
@@ -142,6 +181,11 @@ struct SelectionStep {
   std::size_t loo_rows = 0;          ///< rows whose LOO error is defined (the LOO comparison's rows)
   std::optional<std::size_t> chosen;  ///< candidate index
   std::string decision;               ///< "added ..." or "stop: ..."
+  /// Rivals of the chosen candidate (or of the best testable one when nothing is added) that the data
+  /// cannot tell from it; empty when it stands out.
+  std::optional<std::size_t> compared;  ///< the candidate the rivals are compared with
+  std::vector<Rival> rivals;
+  std::string ambiguity;  ///< "" or the sentence saying the data cannot tell them apart
 };
 
 /// Errors of one model on all rows; LOO over the rows where it is defined before and after.
@@ -189,6 +233,13 @@ struct DiscoverOptions {
   std::vector<std::string> columns;        ///< restrict the candidates (empty: all)
   std::vector<std::string> exclude;        ///< columns not to search (e.g. a calibration's seed or error column)
   bool derived_descriptors = true;         ///< add fines_pct, d50_mm, dmax_mm from frac_* columns
+  /// Also search power laws and exponentials confined to one class (list_candidates, class_effects).
+  bool class_effects = true;
+  /// Rows that share a mix: "" detects them (rows with the same aggregate, grading, density and fc
+  /// form a group when some group has more than one row), "none" treats rows as independent, any
+  /// other value names a column whose equal values form the groups. With groups, the permutation test
+  /// permutes whole groups and the LOO errors leave out a whole group.
+  std::string group_by;
   /// true: the reported LOO errors come from Ceres refits (leave_one_out); false: from the closed
   /// form e_i / (1 - h_ii), which is exact for this model (faster, for studies).
   bool refit_loo = true;
@@ -215,8 +266,22 @@ struct DiscoverReport {
   std::vector<RowResiduals> residuals;
   std::vector<SelectionStep> steps;
   std::vector<AddedEffect> effects;
+  /// Exchangeability groups (one id per row; empty: rows independent) and how they were found.
+  std::vector<std::size_t> groups;
+  std::size_t group_count = 0;
+  std::string grouping;  ///< "none", "detected: same mix (aggregate, grading, density, fc)", "column <c>"
   double elapsed_s = 0.0;
 };
+
+/// The ambiguity of step `step` (0-based) as text: one line saying which candidates the data cannot
+/// tell apart and why, then one line per rival with its fit, the paired LOO comparison and what data
+/// would separate them. Empty when the step has no rival.
+[[nodiscard]] std::vector<std::string> ambiguity_lines(const DiscoverReport& report, std::size_t step);
+
+/// The exchangeability groups of a data set for DiscoverOptions::group_by (empty: none); InputError
+/// for a missing column, or a column with one value (nothing can be permuted). `how` receives the
+/// description.
+[[nodiscard]] std::vector<std::size_t> find_groups(const Dataset& data, const std::string& group_by, std::string& how);
 
 /// Runs the loop. InputError for: no candidate columns, a requested column that is missing or
 /// constant, a column mixing numbers and text, bad grading fractions, an option out of range

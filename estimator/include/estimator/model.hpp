@@ -19,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -110,15 +111,26 @@ struct ParameterSpec {
   Scale scale = Scale::Log;
 };
 
+/// Confines a power law or exponential to the rows of one level (a class) of a text column, e.g.
+/// aggregate = lightweight: the factor acts inside the class and is exactly 1 in every other row.
+/// With x_ref the class's own (geometric) mean, ln(factor) sums to zero over the class, so its column
+/// is orthogonal to the class's indicator: a shift of the whole class (the category factor's job)
+/// cannot pass for a slope inside it, and k is the within-class slope.
+struct ClassRestriction {
+  std::string column;  ///< a text column (a base-model one such as aggregate or grading, or another)
+  std::string level;   ///< the class, as written in the column
+};
 /// (x / x_ref)^k on a positive numeric column; one Linear parameter k, start 0 (factor 1).
 struct PowerLawFactor {
   std::string column;
   double x_ref = 1.0;
+  std::optional<ClassRestriction> within = std::nullopt;  ///< unset: every row
 };
 /// exp(k (x - x_ref)) on a numeric column; one Linear parameter k, start 0.
 struct ExponentialFactor {
   std::string column;
   double x_ref = 0.0;
+  std::optional<ClassRestriction> within = std::nullopt;
 };
 /// One multiplier per level of a text column; the first level is the reference (factor 1), each other
 /// level has one Log parameter, start 1. Empty `levels`: the levels in order of first appearance.
@@ -134,7 +146,7 @@ struct ModelSpec {
 };
 
 /// Covariates of one row: the base inputs and, per extra factor, the column value (numeric) or the
-/// level index (CategoryFactor).
+/// level index (CategoryFactor); NaN for a row outside a class-restricted factor's class.
 struct RowInputs {
   MixInput base;
   std::vector<double> extra;
@@ -162,10 +174,10 @@ struct BoundModel {
       std::visit(
           [&](const auto& f) {
             using F = std::decay_t<decltype(f)>;
-            if constexpr (std::is_same_v<F, PowerLawFactor>) {
-              value *= exp(q[0] * T(std::log(v / f.x_ref)));
-            } else if constexpr (std::is_same_v<F, ExponentialFactor>) {
-              value *= exp(q[0] * T(v - f.x_ref));
+            if constexpr (std::is_same_v<F, PowerLawFactor> || std::is_same_v<F, ExponentialFactor>) {
+              if (std::isnan(v)) return;  // outside the class
+              if constexpr (std::is_same_v<F, PowerLawFactor>) value *= exp(q[0] * T(std::log(v / f.x_ref)));
+              else value *= exp(q[0] * T(v - f.x_ref));
             } else {
               const auto level = static_cast<std::size_t>(v);
               if (level > 0) value *= q[level - 1];

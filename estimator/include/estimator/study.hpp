@@ -12,7 +12,9 @@
 ///     sign), noise sigma 1-3 %;
 ///   power_law_weak: the same with max/min 1.02-1.08, about the size of the noise;
 ///   null: the same designs without a hidden factor;
-///   null_table2 / power_law_table2: the seven Table 2 mixes (7 rows, one effect at most).
+///   null_table2 / power_law_table2: the seven Table 2 mixes (7 rows, one effect at most);
+///   class_power_law: the power_law design with the factor acting inside one class only (aggregate
+///     gravel or crushed, or one cement type), 1 in the other rows.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -31,6 +33,7 @@ struct StudyOptions {
   std::size_t min_rows = 12, max_rows = 30;
   double noise_min = 0.01, noise_max = 0.03;
   double ratio_min = 1.10, ratio_max = 1.40;
+  bool class_effects = true;           ///< DiscoverOptions::class_effects
   std::vector<std::string> scenarios;  ///< names to run (empty: all); InputError for an unknown name
   std::function<void(const std::string&)> progress;  ///< one line per finished scenario (may be empty)
 };
@@ -50,7 +53,9 @@ struct ScenarioResult {
   std::size_t detected = 0;      ///< the hidden column is among the effects added
   std::size_t wrong_column = 0;  ///< an effect on another column was added
   std::map<std::string, std::size_t> wrong_columns;  ///< how often each wrong column was added
-  std::size_t right_form = 0;    ///< detected with the hidden form
+  std::size_t right_form = 0;    ///< detected with the hidden form (and, in class scenarios, the hidden class)
+  /// Detected in the hidden class (class scenarios) or unrestricted (the others).
+  std::size_t right_class = 0;
   std::vector<RecoveredCoefficient> recovered;  ///< detected with the right form
   double before_mean = 0.0, after_mean = 0.0;          ///< mean over draws of the in-sample mean |error|
   double before_loo_mean = 0.0, after_loo_mean = 0.0;  ///< same, leave-one-out
@@ -60,6 +65,7 @@ struct ScenarioResult {
   [[nodiscard]] double detection_rate() const;       ///< NaN for null scenarios
   [[nodiscard]] double wrong_column_rate() const;
   [[nodiscard]] double right_form_rate() const;      ///< among detected
+  [[nodiscard]] double right_class_rate() const;     ///< among detected
   [[nodiscard]] double coefficient_ratio_mean() const;         ///< mean k_hat / k_true
   [[nodiscard]] double coefficient_abs_rel_error_mean() const; ///< mean |k_hat - k| / |k|
   [[nodiscard]] double ci95_coverage() const;                  ///< share of intervals containing k

@@ -38,14 +38,30 @@ inline constexpr std::array<CovariateSpec, 4> kSyntheticCovariates = {{
 
 /// The hidden factor: (x / x_ref)^k or exp(k (x - x_ref)) with x_ref the middle of the covariate's
 /// range (the geometric middle for a power law); x_ref only rescales the base parameters.
+/// With `within`, the factor acts only in the rows of one class of a text column of the table
+/// (aggregate gravel|crushed|lightweight, grading A|C|N, cement_type CEM I|CEM II|CEM III) and is 1
+/// elsewhere; the class's level at x_ref is unchanged.
 struct HiddenEffect {
   std::string column;
   EffectForm form = EffectForm::PowerLaw;
   double coefficient = 0.0;
+  std::optional<ClassRestriction> within = std::nullopt;
 };
 
-/// "column:form:coefficient" with form power|exp, e.g. "w_c_ratio:power:-0.6"; InputError naming
-/// the problem (unknown covariate, form, non-numeric coefficient).
+/// The text columns of the generator and their levels, for class-restricted hidden effects.
+struct ClassColumnSpec {
+  std::string_view name;
+  std::array<std::string_view, 3> levels;
+};
+inline constexpr std::array<ClassColumnSpec, 3> kSyntheticClassColumns = {{
+    {"aggregate", {"gravel", "crushed", "lightweight"}},
+    {"grading", {"C", "A", "N"}},
+    {"cement_type", {"CEM I", "CEM II", "CEM III"}},
+}};
+
+/// "column:form:coefficient[@class_column=level]" with form power|exp, e.g. "w_c_ratio:power:-0.6"
+/// or "age_days:power:-0.3@aggregate=crushed"; InputError naming the problem (unknown covariate,
+/// form, non-numeric coefficient, unknown class column or level).
 [[nodiscard]] HiddenEffect parse_hidden_effect(std::string_view spec);
 /// "(w_c_ratio/0.529)^-0.6" style text.
 [[nodiscard]] std::string describe(const HiddenEffect& effect);
