@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -58,6 +59,51 @@ struct Testable {
   double p_f;
 };
 
+// The min-p permutation p-values of one family of candidates (Freedman-Lane, see score_step).
+std::tuple<std::vector<double>, std::size_t, bool> family_p(const StepInput& in, const LinearModel& m,
+                                                            const std::vector<Testable>& testable, bool within,
+                                                            std::size_t n_rows, std::size_t p) {
+  const auto n = static_cast<Eigen::Index>(n_rows);
+  BlockPermuter permuter(in.groups, n_rows, in.exact_permutation_limit, in.permutations, in.seed, within);
+  const std::size_t permutations = permuter.count();
+  std::vector<std::size_t> count(testable.size(), 0);
+  Eigen::VectorXd v(n);
+  for (std::size_t b = 0; b < permutations; ++b) {
+    const auto& order = permuter.next();
+    for (Eigen::Index i = 0; i < n; ++i) v(i) = m.residual(static_cast<Eigen::Index>(order[static_cast<std::size_t>(i)]));
+    const Eigen::VectorXd u = v - m.q * (m.q.transpose() * v);
+    const double uu = u.squaredNorm();
+    double min_p = 1.0;
+    if (uu > 0.0) {
+      // Per (q, dof) p_f falls as the explained share rises, so only the best of each group matters.
+      double best_share_q1 = -1.0;
+      for (const auto& t : testable) {
+        const double share = (t.basis.transpose() * u).squaredNorm() / uu;
+        if (t.q == 1.0) {
+          best_share_q1 = std::max(best_share_q1, share);
+          continue;
+        }
+        const double f = share < 1.0 ? (share / t.q) / ((1.0 - share) / t.dof) : std::numeric_limits<double>::infinity();
+        min_p = std::min(min_p, f_survival(f, t.q, t.dof));
+      }
+      if (best_share_q1 >= 0.0) {
+        const double dof = static_cast<double>(static_cast<std::size_t>(n) - p - 1);
+        const double f = best_share_q1 < 1.0 ? best_share_q1 / ((1.0 - best_share_q1) / dof)
+                                             : std::numeric_limits<double>::infinity();
+        min_p = std::min(min_p, f_survival(f, 1.0, dof));
+      }
+    }
+    for (std::size_t k = 0; k < testable.size(); ++k)
+      if (min_p <= testable[k].p_f * (1.0 + 1e-9)) ++count[k];
+  }
+  std::vector<double> out(testable.size());
+  for (std::size_t k = 0; k < testable.size(); ++k) {
+    const double bb = static_cast<double>(permutations);
+    out[k] = std::min(permuter.exact() ? static_cast<double>(count[k]) / bb : (1.0 + static_cast<double>(count[k])) / (1.0 + bb), 1.0);
+  }
+  return {out, permutations, permuter.exact()};
+}
+
 }  // namespace
 
 LinearModel make_linear_model(const Eigen::MatrixXd& free_jacobian, const Eigen::VectorXd& residuals,
@@ -100,8 +146,8 @@ std::vector<std::optional<double>> loo_group_residuals(const Eigen::VectorXd& re
 }
 
 BlockPermuter::BlockPermuter(const std::vector<std::size_t>& groups, std::size_t n, std::uint64_t exact_limit,
-                             std::size_t draws, std::uint64_t seed)
-    : order_(n), rng_(seed, "discover/freedman-lane") {
+                             std::size_t draws, std::uint64_t seed, bool within)
+    : order_(n), within_(within), rng_(seed, within ? "discover/freedman-lane/within" : "discover/freedman-lane") {
   if (groups.empty()) {
     for (std::size_t i = 0; i < n; ++i) blocks_.push_back({i});
   } else {
@@ -109,6 +155,18 @@ BlockPermuter::BlockPermuter(const std::vector<std::size_t>& groups, std::size_t
     blocks_.resize(g_count);
     for (std::size_t i = 0; i < n; ++i) blocks_[groups[i]].push_back(i);
     std::erase_if(blocks_, [](const auto& b) { return b.empty(); });
+  }
+  if (within_) {  // each block is its own "size class" of rows: permute the rows inside it
+    std::uint64_t total = 1;
+    for (const auto& b : blocks_) {
+      classes_.push_back(b);
+      const std::uint64_t f = factorial_capped(b.size(), exact_limit);
+      total = (f > exact_limit || total > exact_limit / f) ? exact_limit + 1 : total * f;
+    }
+    exact_ = total <= exact_limit;
+    count_ = exact_ ? static_cast<std::size_t>(total) : draws;
+    for (const auto& c : classes_) arrangement_.push_back(c);
+    return;
   }
   std::vector<std::size_t> sizes;
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
@@ -132,6 +190,11 @@ BlockPermuter::BlockPermuter(const std::vector<std::size_t>& groups, std::size_t
 }
 
 void BlockPermuter::build_order() {
+  if (within_) {
+    for (std::size_t k = 0; k < classes_.size(); ++k)
+      for (std::size_t j = 0; j < classes_[k].size(); ++j) order_[classes_[k][j]] = arrangement_[k][j];
+    return;
+  }
   for (std::size_t k = 0; k < classes_.size(); ++k)
     for (std::size_t j = 0; j < classes_[k].size(); ++j) {
       const auto& to = blocks_[classes_[k][j]];
@@ -297,43 +360,32 @@ StepScores score_step(const StepInput& in) {
   // Freedman-Lane: permute the current model's residuals, refit model and candidate, take the
   // smallest p_f over all candidates; the adjusted p of candidate c is the share of orderings whose
   // smallest p_f is at most c's.
-  BlockPermuter permuter(in.groups, static_cast<std::size_t>(n), in.exact_permutation_limit, in.permutations, in.seed);
-  out.exact = permuter.exact();
-  out.permutations = permuter.count();
-  std::vector<std::size_t> count(testable.size(), 0);
-  Eigen::VectorXd v(n);
-  for (std::size_t b = 0; b < out.permutations; ++b) {
-    const auto& order = permuter.next();
-    for (Eigen::Index i = 0; i < n; ++i) v(i) = m.residual(static_cast<Eigen::Index>(order[static_cast<std::size_t>(i)]));
-    const Eigen::VectorXd u = v - m.q * (m.q.transpose() * v);
-    const double uu = u.squaredNorm();
-    double min_p = 1.0;
-    if (uu > 0.0) {
-      // Per (q, dof) p_f falls as the explained share rises, so only the best of each group matters.
-      double best_share_q1 = -1.0;
-      for (const auto& t : testable) {
-        const double share = (t.basis.transpose() * u).squaredNorm() / uu;
-        if (t.q == 1.0) {
-          best_share_q1 = std::max(best_share_q1, share);
-          continue;
-        }
-        const double f = share < 1.0 ? (share / t.q) / ((1.0 - share) / t.dof) : std::numeric_limits<double>::infinity();
-        min_p = std::min(min_p, f_survival(f, t.q, t.dof));
-      }
-      if (best_share_q1 >= 0.0) {
-        const double dof = static_cast<double>(static_cast<std::size_t>(n) - p - 1);
-        const double f = best_share_q1 < 1.0 ? best_share_q1 / ((1.0 - best_share_q1) / dof)
-                                             : std::numeric_limits<double>::infinity();
-        min_p = std::min(min_p, f_survival(f, 1.0, dof));
-      }
+  // Families: with groups, candidates constant inside every group (whole-block) and the others
+  // (within-block), each with its own permutations; without groups, one family of row permutations.
+  std::vector<int> family(testable.size(), 0);
+  if (!in.groups.empty())
+    for (std::size_t k = 0; k < testable.size(); ++k) {
+      const Eigen::MatrixXd& z = cols[testable[k].candidate].z;
+      bool varies = false;
+      for (Eigen::Index i = 0; i < n && !varies; ++i)
+        for (Eigen::Index j = 0; j < i && !varies; ++j)
+          if (in.groups[static_cast<std::size_t>(i)] == in.groups[static_cast<std::size_t>(j)])
+            varies = (z.row(i) - z.row(j)).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + z.row(i).cwiseAbs().maxCoeff());
+      family[k] = varies ? 1 : 0;
     }
+  const bool both = std::count(family.begin(), family.end(), 1) > 0 && std::count(family.begin(), family.end(), 0) > 0;
+  for (int fam = 0; fam < 2; ++fam) {
+    std::vector<Testable> members;
     for (std::size_t k = 0; k < testable.size(); ++k)
-      if (min_p <= testable[k].p_f * (1.0 + 1e-9)) ++count[k];
-  }
-  for (std::size_t k = 0; k < testable.size(); ++k) {
-    const double b = static_cast<double>(out.permutations);
-    const double adjusted = out.exact ? static_cast<double>(count[k]) / b : (1.0 + static_cast<double>(count[k])) / (1.0 + b);
-    out.scores[testable[k].candidate].p_adjusted = std::min(adjusted, 1.0);
+      if (family[k] == fam) members.push_back(testable[k]);
+    if (members.empty()) continue;
+    const auto [p_values, perms, exact] = family_p(in, m, members, fam == 1, static_cast<std::size_t>(n), p);
+    if (fam == 0 || !out.exact) {
+      out.permutations = perms;
+      out.exact = exact;
+    }
+    for (std::size_t k = 0; k < members.size(); ++k)
+      out.scores[members[k].candidate].p_adjusted = std::min(1.0, (both ? 2.0 : 1.0) * p_values[k]);
   }
   for (auto& s : out.scores)
     if (s.same_fit_as) s.p_adjusted = out.scores[*s.same_fit_as].p_adjusted;

@@ -45,9 +45,12 @@ struct StepInput {
   std::size_t permutations = 999;
   std::size_t exact_permutation_limit = 40320;
   std::uint64_t seed = 1;
-  /// Exchangeability blocks: a group id per row (empty: every row its own block). With groups, whole
-  /// blocks of residuals are permuted among blocks of the same size, keeping each block's internal
-  /// order (Winkler et al. 2014, whole-block exchangeability), and LOO leaves out a whole group.
+  /// Exchangeability blocks: a group id per row (empty: every row its own block). With groups, a
+  /// candidate constant inside every group is tested by permuting whole blocks among blocks of the
+  /// same size (Winkler et al. 2014, whole-block exchangeability), one that varies inside groups by
+  /// permuting rows within each block (within-block exchangeability; whole-block permutations leave
+  /// its statistic unchanged); each family's min-p p-value is doubled (Bonferroni over the two
+  /// families) when both are present. LOO leaves out a whole group.
   std::vector<std::size_t> groups;
 };
 
@@ -92,8 +95,9 @@ void find_rivals(SelectionStep& step, const StepScores& st, const std::vector<Ca
 /// Monte Carlo: successive Fisher-Yates shuffles of one seeded stream).
 class BlockPermuter {
  public:
+  /// within: rows are shuffled inside each block instead (blocks stay in place).
   BlockPermuter(const std::vector<std::size_t>& groups, std::size_t n, std::uint64_t exact_limit, std::size_t draws,
-                std::uint64_t seed);
+                std::uint64_t seed, bool within = false);
   [[nodiscard]] bool exact() const { return exact_; }
   [[nodiscard]] std::size_t count() const { return count_; }
   /// The next ordering: order[i] = the row whose residual goes to row i (the identity first when exact).
@@ -104,7 +108,7 @@ class BlockPermuter {
   std::vector<std::vector<std::size_t>> classes_;       // block ids of each block size
   std::vector<std::vector<std::size_t>> arrangement_;   // per size class: which block goes where
   std::vector<std::size_t> order_;
-  bool exact_ = false;
+  bool exact_ = false, within_ = false;
   std::size_t count_ = 0, visited_ = 0;
   dem::Rng rng_;
   void build_order();
