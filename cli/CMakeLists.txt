@@ -13,6 +13,7 @@ add_library(demcal_cli_commands STATIC
   commands/sensitivity.cpp
   commands/convergence.cpp
   app.cpp
+  commands/validate.cpp
 )
 target_include_directories(demcal_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(demcal_cli_commands

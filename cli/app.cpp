@@ -32,6 +32,7 @@ void build_app(CLI::App& app, CommandContext& ctx) {
   add_sweep_command(app, ctx);
   add_sensitivity_command(app, ctx);
   add_convergence_command(app, ctx);
+  add_validate_command(app, ctx);
 }
 
 std::string unknown_command_message(const CLI::App& app, const std::vector<std::string>& args) {
