@@ -64,6 +64,16 @@ std::string_view unit_of(MacroProperty p) { return p == MacroProperty::PoissonRa
 std::string_view unit_of(MicroParameter p) { return p == MicroParameter::StiffnessRatio ? "1" : "Pa"; }
 
 double get_parameter(const dem::MaterialParams& m, MicroParameter p) {
+  if (m.bond_model == dem::bond::BondModelKind::FlatJoint) {  // the flat joint's own stiffness and strengths
+    const dem::FlatJointParams& j = m.flat_joint;
+    switch (p) {
+      case MicroParameter::Modulus: return j.effective_modulus_pa;
+      case MicroParameter::StiffnessRatio: return j.stiffness_ratio;
+      case MicroParameter::TensileStrength:
+      case MicroParameter::StrengthScale: return j.tensile_strength_pa;
+      case MicroParameter::Cohesion: return j.cohesion_pa;
+    }
+  }
   switch (p) {
     case MicroParameter::Modulus: return m.bond.effective_modulus_pa;
     case MicroParameter::StiffnessRatio: return m.bond.stiffness_ratio;
@@ -79,13 +89,20 @@ dem::MaterialParams set_parameter(dem::MaterialParams m, MicroParameter p, doubl
     // PFC practice (Potyondy & Cundall 2004 §3.2): E_c = E_bar and kn/ks = kn_bar/ks_bar. The platen
     // contacts keep their ratio to E_c (PFC sets wall stiffness relative to ball stiffness), so the whole
     // specimen-platen system scales and the measured E (from the platen gap) follows E_bar in proportion.
+    // The flat joint's E* and kappa* follow E_c and kn/ks the same way (PFC flat-jointed material).
     case MicroParameter::Modulus:
       m.wall.modulus_pa *= v / m.contact.effective_modulus_pa;
-      m.contact.effective_modulus_pa = m.bond.effective_modulus_pa = v;
+      m.contact.effective_modulus_pa = m.bond.effective_modulus_pa = m.flat_joint.effective_modulus_pa = v;
       break;
-    case MicroParameter::StiffnessRatio: m.contact.stiffness_ratio = m.bond.stiffness_ratio = v; break;
-    case MicroParameter::TensileStrength: m.bond.tensile_strength_pa = v; break;
-    case MicroParameter::Cohesion: m.bond.cohesion_pa = v; break;
+    case MicroParameter::StiffnessRatio:
+      m.contact.stiffness_ratio = m.bond.stiffness_ratio = m.flat_joint.stiffness_ratio = v;
+      break;
+    case MicroParameter::TensileStrength:
+      (m.bond_model == dem::bond::BondModelKind::FlatJoint ? m.flat_joint.tensile_strength_pa : m.bond.tensile_strength_pa) = v;
+      break;
+    case MicroParameter::Cohesion:
+      (m.bond_model == dem::bond::BondModelKind::FlatJoint ? m.flat_joint.cohesion_pa : m.bond.cohesion_pa) = v;
+      break;
     case MicroParameter::StrengthScale: m = dem::with_bond_strength(m, v); break;
   }
   return m;

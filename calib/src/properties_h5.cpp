@@ -21,6 +21,13 @@ void write_material(hid_t file, const std::string& name, const dem::MaterialPara
   h5::write_attr(g.id(), "stiffness_ratio", m.bond.stiffness_ratio);
   h5::write_attr(g.id(), "tensile_strength_pa", m.bond.tensile_strength_pa);
   h5::write_attr(g.id(), "cohesion_pa", m.bond.cohesion_pa);
+  h5::write_attr(g.id(), "bond_model", std::string(dem::bond::to_string(m.bond_model)));
+  if (m.bond_model == dem::bond::BondModelKind::FlatJoint) {
+    h5::write_attr(g.id(), "flat_joint_modulus_pa", m.flat_joint.effective_modulus_pa);
+    h5::write_attr(g.id(), "flat_joint_stiffness_ratio", m.flat_joint.stiffness_ratio);
+    h5::write_attr(g.id(), "flat_joint_tensile_strength_pa", m.flat_joint.tensile_strength_pa);
+    h5::write_attr(g.id(), "flat_joint_cohesion_pa", m.flat_joint.cohesion_pa);
+  }
 }
 
 template <class T>

@@ -53,6 +53,46 @@ dem::ContactParams contact_from(const json& j) {
   return c;
 }
 
+json flat_joint_json(const dem::FlatJointParams& p) {
+  return {{"radius_multiplier", p.radius_multiplier},
+          {"radial_elements", p.radial_elements},
+          {"circumferential_elements", p.circumferential_elements},
+          {"effective_modulus_pa", p.effective_modulus_pa},
+          {"stiffness_ratio", p.stiffness_ratio},
+          {"tensile_strength_pa", p.tensile_strength_pa},
+          {"tensile_sdev_fraction", p.tensile_sdev_fraction},
+          {"cohesion_pa", p.cohesion_pa},
+          {"cohesion_sdev_fraction", p.cohesion_sdev_fraction},
+          {"friction_angle_rad", p.friction_angle_rad},
+          {"friction", p.friction},
+          {"bonded_fraction", p.bonded_fraction},
+          {"gapped_fraction", p.gapped_fraction},
+          {"slit_fraction", p.slit_fraction},
+          {"gap_ratio", p.gap_ratio},
+          {"damaged_element_fraction", p.damaged_element_fraction}};
+}
+
+dem::FlatJointParams flat_joint_from(const json& j) {
+  dem::FlatJointParams p;
+  p.radius_multiplier = j.at("radius_multiplier");
+  p.radial_elements = j.at("radial_elements");
+  p.circumferential_elements = j.at("circumferential_elements");
+  p.effective_modulus_pa = j.at("effective_modulus_pa");
+  p.stiffness_ratio = j.at("stiffness_ratio");
+  p.tensile_strength_pa = j.at("tensile_strength_pa");
+  p.tensile_sdev_fraction = j.at("tensile_sdev_fraction");
+  p.cohesion_pa = j.at("cohesion_pa");
+  p.cohesion_sdev_fraction = j.at("cohesion_sdev_fraction");
+  p.friction_angle_rad = j.at("friction_angle_rad");
+  p.friction = j.at("friction");
+  p.bonded_fraction = j.at("bonded_fraction");
+  p.gapped_fraction = j.at("gapped_fraction");
+  p.slit_fraction = j.at("slit_fraction");
+  p.gap_ratio = j.at("gap_ratio");
+  p.damaged_element_fraction = j.at("damaged_element_fraction");
+  return p;
+}
+
 json material_json(const dem::MaterialParams& m) {
   const auto& b = m.bond;
   return {{"contact", contact_json(m.contact)},
@@ -62,6 +102,8 @@ json material_json(const dem::MaterialParams& m) {
             {"tensile_strength_pa", b.tensile_strength_pa}, {"tensile_sdev_fraction", b.tensile_sdev_fraction},
             {"cohesion_pa", b.cohesion_pa}, {"cohesion_sdev_fraction", b.cohesion_sdev_fraction},
             {"friction_angle_rad", b.friction_angle_rad}}},
+          {"bond_model", std::string(dem::bond::to_string(m.bond_model))},
+          {"flat_joint", flat_joint_json(m.flat_joint)},
           {"wall", {{"modulus_pa", m.wall.modulus_pa}, {"friction", m.wall.friction}}},
           {"local_damping", m.local_damping}};
 }
@@ -79,6 +121,13 @@ dem::MaterialParams material_from(const json& j) {
   m.bond.cohesion_pa = b.at("cohesion_pa");
   m.bond.cohesion_sdev_fraction = b.at("cohesion_sdev_fraction");
   m.bond.friction_angle_rad = b.at("friction_angle_rad");
+  // Task files written before the bond-model registry have neither key: parallel bond.
+  if (j.contains("bond_model")) {
+    const auto kind = dem::bond::parse_bond_model(j.at("bond_model").get<std::string>());
+    if (!kind) throw dem::InputError("task: unknown bond_model '" + j.at("bond_model").get<std::string>() + "'");
+    m.bond_model = *kind;
+  }
+  if (j.contains("flat_joint")) m.flat_joint = flat_joint_from(j.at("flat_joint"));
   m.wall.modulus_pa = j.at("wall").at("modulus_pa");
   m.wall.friction = j.at("wall").at("friction");
   m.local_damping = j.at("local_damping");

@@ -14,6 +14,7 @@
 #include "dem/error.hpp"
 #include "dem/units.hpp"
 #include "estimator/params_io.hpp"
+#include "bond_model_args.hpp"
 
 namespace demcal::cli {
 
@@ -32,6 +33,7 @@ struct CalibArgs {
   double standin_delay_s = 0.0;
   double sdev_fraction = 0.0;     ///< bond strength sdev / mean (seed 001), tensile and cohesion
   std::uint64_t first_seed = 1;   ///< packing (and bond-draw) seeds first_seed .. first_seed + seeds - 1
+  BondModelArgs bond_model;
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--seeds", seeds, "random packings per evaluation (seed 000: 5)")->check(CLI::Range(1, 1000));
@@ -53,6 +55,7 @@ struct CalibArgs {
     cmd->add_option("--sdev-fraction", sdev_fraction,
                     "bond strength standard deviation / mean, tensile and cohesion (seed 001; default 0)");
     cmd->add_option("--first-seed", first_seed, "first packing seed: seeds N .. N + K - 1 (default 1)");
+    bond_model.add_to(cmd);
     cmd->add_option("--standin-delay-s", standin_delay_s, "seconds per stand-in run (to demonstrate interruption)")
         ->check(CLI::Range(0.0, 60.0));
   }
@@ -69,6 +72,8 @@ struct CalibArgs {
     o.spec.seeds = seeds;
     o.spec.first_seed = first_seed;
     o.spec.material.bond.tensile_sdev_fraction = o.spec.material.bond.cohesion_sdev_fraction = sdev_fraction;
+    o.spec.material.flat_joint.tensile_sdev_fraction = o.spec.material.flat_joint.cohesion_sdev_fraction = sdev_fraction;
+    bond_model.apply(o.spec.material);
     o.spec.genesis.resolution = *dem::parse_resolution(resolution);
     o.spec.genesis.geometry.width_m = o.spec.genesis.geometry.height_m = size_mm * dem::units::kMillimetre;
     if (particles > 0.0) o.spec.genesis.target_particles = particles;

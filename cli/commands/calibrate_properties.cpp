@@ -11,6 +11,7 @@
 
 #include "../commands.hpp"
 #include "../output.hpp"
+#include "bond_model_args.hpp"
 #include "calib/executor.hpp"
 #include "calib/properties.hpp"
 #include "dem/error.hpp"
@@ -38,6 +39,7 @@ struct PropertyArgs {
   std::string cache_dir;
   bool json = false;
   std::string command_line;
+  BondModelArgs bond_model;
 };
 
 json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -98,11 +100,14 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
   // Start micro-parameters: the defaults (README "Default micro-parameters"), the flags, and the
   // bond strength from the estimator (seed 000 Table 3) at the target UCS (or the mix's fc).
   dem::MaterialParams& m = s.material;
+  a.bond_model.apply(m);  // the model first: the start strengths below go to it
   if (given("--start-modulus-gpa")) m = calib::set_parameter(m, calib::MicroParameter::Modulus, positive(a.start_modulus_gpa, "--start-modulus-gpa") * kGPa);
   if (given("--start-stiffness-ratio"))
     m = calib::set_parameter(m, calib::MicroParameter::StiffnessRatio, positive(a.start_stiffness_ratio, "--start-stiffness-ratio"));
+  const bool fj = m.bond_model == dem::bond::BondModelKind::FlatJoint;
   const double ratio = given("--start-cohesion-ratio") ? positive(a.start_cohesion_ratio, "--start-cohesion-ratio")
-                                                       : m.bond.cohesion_pa / m.bond.tensile_strength_pa;
+                       : fj ? m.flat_joint.cohesion_pa / m.flat_joint.tensile_strength_pa
+                            : m.bond.cohesion_pa / m.bond.tensile_strength_pa;
   double sigma = 0.0;
   if (a.start_strength == "estimator") {
     sigma = estimator::predict_pb_pa(estimator::kPaperTable3, {mix.aggregate, mix.grading, mix.density_kg_m3, t.ucs_pa.value_or(mix.fc_pa)});
@@ -113,8 +118,9 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
       throw dem::InputError("--start-pb-strength-mpa: '" + a.start_strength + "' is not 'estimator' or a number in MPa");
     }
   }
-  m.bond.tensile_strength_pa = sigma;
-  m.bond.cohesion_pa = ratio * sigma;
+  m = calib::set_parameter(m, calib::MicroParameter::TensileStrength, sigma);
+  m = calib::set_parameter(m, calib::MicroParameter::Cohesion, ratio * sigma);
+  a.bond_model.apply(m);  // explicit --fj-* strengths win over the start strength
   if (s.backend == calib::Backend::StandIn) s.standin = calib::standin_for_mix(mix, sigma);
   if (const auto problems = o.validate(); !problems.empty()) {
     std::string msg;
@@ -165,10 +171,10 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
     json evals = json::array();
     for (const auto& e : r.evaluations)
       evals.push_back({{"stage", r.stages[e.stage].spec.name}, {"index", e.index}, {"step", e.step},
-                       {"modulus_gpa", e.material.bond.effective_modulus_pa / kGPa},
-                       {"stiffness_ratio", e.material.bond.stiffness_ratio},
-                       {"tensile_strength_mpa", e.material.bond.tensile_strength_pa / kMPa},
-                       {"cohesion_mpa", e.material.bond.cohesion_pa / kMPa},
+                       {"modulus_gpa", calib::get_parameter(e.material, calib::MicroParameter::Modulus) / kGPa},
+                       {"stiffness_ratio", calib::get_parameter(e.material, calib::MicroParameter::StiffnessRatio)},
+                       {"tensile_strength_mpa", calib::get_parameter(e.material, calib::MicroParameter::TensileStrength) / kMPa},
+                       {"cohesion_mpa", calib::get_parameter(e.material, calib::MicroParameter::Cohesion) / kMPa},
                        {"young_modulus_gpa", jnum(e.young_modulus_pa / kGPa)}, {"poisson_ratio", jnum(e.poisson_ratio)},
                        {"ucs_mpa", jnum(e.ucs_pa / kMPa)}, {"tensile_mpa", jnum(e.tensile_pa / kMPa)},
                        {"runs", e.runs}, {"ok_runs", e.ok_runs}, {"within_tolerance", e.within_tolerance},
@@ -178,7 +184,7 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
       if (auto v = r.targets.value(p))
         targets[std::string(calib::to_string(p))] = {{"target_si", *v}, {"simulated_si", jnum(r.value(p))},
                                                      {"rel_error", jnum(r.rel_error(p))}, {"tolerance", r.targets.tolerance(p)}};
-    const auto& mat = r.material.bond;
+    const auto param = [&](calib::MicroParameter p) { return calib::get_parameter(r.material, p); };
     print_json({{"mix", r.mix},
                 {"converged", r.converged},
                 {"tensile_test", a.tensile_test},
@@ -186,10 +192,11 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
                 {"resolution", given("--particles") ? std::to_string(static_cast<long long>(a.particles)) + " particles" : a.resolution},
                 {"backend", a.backend},
                 {"targets", targets},
-                {"modulus_gpa", mat.effective_modulus_pa / kGPa},
-                {"stiffness_ratio", mat.stiffness_ratio},
-                {"tensile_strength_mpa", mat.tensile_strength_pa / kMPa},
-                {"cohesion_mpa", mat.cohesion_pa / kMPa},
+                {"bond_model", std::string(dem::bond::to_string(r.material.bond_model))},
+                {"modulus_gpa", param(calib::MicroParameter::Modulus) / kGPa},
+                {"stiffness_ratio", param(calib::MicroParameter::StiffnessRatio)},
+                {"tensile_strength_mpa", param(calib::MicroParameter::TensileStrength) / kMPa},
+                {"cohesion_mpa", param(calib::MicroParameter::Cohesion) / kMPa},
                 {"young_modulus_gpa", jnum(r.young_modulus_pa / kGPa)},
                 {"poisson_ratio", jnum(r.poisson_ratio)},
                 {"ucs_mpa", jnum(r.ucs_pa / kMPa)},
@@ -258,6 +265,7 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--cache-dir", a->cache_dir, "packing cache folder (default: .demcal_cache next to the output)");
   cmd->add_option("--threads", a->threads, "runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
   cmd->add_option("--h5", a->h5, "write the record (demcal/properties/1) to this HDF5 file");
+  a->bond_model.add_to(cmd);
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
   cmd->callback([a, cmd, &ctx] {
     a->command_line = "demcal calibrate-properties";

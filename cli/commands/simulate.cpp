@@ -11,6 +11,7 @@
 #include "../commands.hpp"
 #include "../output.hpp"
 #include "bending.hpp"
+#include "bond_model_args.hpp"
 #include "dem/config.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
@@ -36,6 +37,7 @@ struct SimulateFlags {
   int threads = 0;
   bool json = false, quiet = false;
   std::string command_line;
+  BondModelArgs bond_model;
   std::set<std::string> given;  ///< numeric flags present on the command line (NaN is a value, not "absent")
   [[nodiscard]] bool has(const char* flag) const { return given.count(flag) > 0; }
 };
@@ -109,6 +111,7 @@ int report_brazilian(const SimulateFlags& f, const dem::SimulationConfig& cfg, c
     nlohmann::json j{{"test", "brazilian"},
                      {"mix", mix.name},
                      {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
+                     {"bond_model", std::string(dem::bond::to_string(cfg.material.bond_model))},
                      {"tensile_strength_mpa", r.tensile_strength_pa / 1e6},
                      {"peak_force_kn", r.peak_force_n / 1e3},
                      {"displacement_at_peak_mm", r.displacement_at_peak_m * 1e3},
@@ -187,6 +190,7 @@ int report_tension(const SimulateFlags& f, const dem::SimulationConfig& cfg, con
     nlohmann::json j{{"test", "tension"},
                      {"mix", mix.name},
                      {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
+                     {"bond_model", std::string(dem::bond::to_string(cfg.material.bond_model))},
                      {"tensile_strength_mpa", r.tensile_strength_pa / 1e6},
                      {"peak_force_kn", r.peak_force_n / 1e3},
                      {"strain_at_peak", r.strain_at_peak},
@@ -313,6 +317,7 @@ int run_simulate(const SimulateFlags& f) {
     if (!std::isfinite(f.sdev_fraction) || f.sdev_fraction < 0.0)
       throw dem::InputError("--sdev-fraction: must be a finite number >= 0");
     cfg.material.bond.tensile_sdev_fraction = cfg.material.bond.cohesion_sdev_fraction = f.sdev_fraction;
+    cfg.material.flat_joint.tensile_sdev_fraction = cfg.material.flat_joint.cohesion_sdev_fraction = f.sdev_fraction;
   }
   if (f.has("--strain-rate-per-s")) cfg.test.strain_rate_per_s = positive_flag(f.strain_rate, "--strain-rate-per-s");
   if (f.threads < 0) throw dem::InputError("--threads: must be >= 0");
@@ -320,6 +325,13 @@ int run_simulate(const SimulateFlags& f) {
   if (cfg.cohesion_ratio) cfg.material.bond.cohesion_pa = *cfg.cohesion_ratio * *cfg.pb_strength_pa;
   // An absolute cohesion is kept as given (with_bond_strength would rescale it by sigma_pb / default sigma_c).
   if (cfg.cohesion_pa) cfg.material.bond.cohesion_pa = *cfg.cohesion_pa;
+  // Flat joint: sigma_pb above set sigma_c (c / sigma_c kept); [flat_joint] strengths and the --fj-* flags win.
+  if (cfg.fj_tensile_pa) {
+    cfg.material.flat_joint.cohesion_pa *= *cfg.fj_tensile_pa / cfg.material.flat_joint.tensile_strength_pa;
+    cfg.material.flat_joint.tensile_strength_pa = *cfg.fj_tensile_pa;
+  }
+  if (cfg.fj_cohesion_pa) cfg.material.flat_joint.cohesion_pa = *cfg.fj_cohesion_pa;
+  f.bond_model.apply(cfg.material);
   cfg.material.require_valid();
   if (!f.h5.empty()) dem::h5::AtomicPath probe(f.h5);  // fail early on an unwritable output
   if (!f.packing_out.empty()) dem::h5::AtomicPath probe(f.packing_out);
@@ -374,6 +386,7 @@ int run_simulate(const SimulateFlags& f) {
   if (f.json) {
     nlohmann::json j{{"mix", mix.name},
                      {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
+                     {"bond_model", std::string(dem::bond::to_string(cfg.material.bond_model))},
                      {"peak_stress_mpa", r.peak_stress_pa / 1e6},
                      {"peak_stress_gross_mpa", r.peak_stress_gross_pa / 1e6},
                      {"cross_section_mm2", r.cross_section_m2 * 1e6},
@@ -439,6 +452,7 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--mix", flags->mix, "mix name from the table, e.g. \"Gravel A\"");
   sub->add_option("--data", flags->data, "mix table CSV (default: datasets/no_fines_concrete.csv)");
   sub->add_option("--pb-strength-mpa", flags->pb_strength_mpa, "mean parallel-bond tensile strength [MPa]");
+  flags->bond_model.add_to(sub);
   sub->add_option("--sdev-fraction", flags->sdev_fraction, "bond strength standard deviation / mean (seed 001)");
   sub->add_option("--seed", flags->seed, "random seed of packing and bond strengths (default 1)");
   sub->add_option("--resolution", flags->resolution, "coarse (~2k) | normal (~20k) | fine (~100k particles, 150 mm cube)");

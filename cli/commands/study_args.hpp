@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../output.hpp"
+#include "bond_model_args.hpp"
 #include "calib/study/output.hpp"
 #include "calib/study/parameter.hpp"
 #include "calib/study/runs.hpp"
@@ -37,6 +38,7 @@ struct StudyArgs {
   std::vector<std::string> set;  ///< NAME=VALUE base overrides
   int workers = 0;
   bool json = false, quiet = false;
+  BondModelArgs bond_model;
 
   /// `with_resolution`: false for `convergence` (its levels are the resolutions).
   void add_to(CLI::App* cmd, bool with_resolution = true) {
@@ -55,6 +57,7 @@ struct StudyArgs {
     cmd->add_option("--strain-rate-per-s", strain_rate, "platen strain rate [1/s] (default 0.5)");
     cmd->add_option("--set", set, "base micro-parameter NAME=VALUE (repeatable), NAME one of: " +
                                       calib::study::parameter_names());
+    bond_model.add_to(cmd);
     cmd->add_option("--out", out, "output folder (created if missing; default .)");
     cmd->add_option("--cache-dir", cache_dir, "packing cache folder (default: <out>/.demcal_cache)");
     cmd->add_option("--workers,--threads", workers, "UCS runs at once (executor workers; default: all cores)");
@@ -91,7 +94,9 @@ struct StudyArgs {
         throw dem::InputError("--pb-strength-mpa: must be a finite number > 0");
       sigma_pa = pb_strength_mpa * dem::units::kMPa;
     }
+    if (!bond_model.model.empty()) bond_model.apply(b.material);  // the model first: sigma_pb goes to it
     b.material = dem::with_bond_strength(b.material, sigma_pa);
+    bond_model.apply(b.material);  // explicit --fj-* strengths win
     for (const auto& kv : set) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos) throw dem::InputError("--set '" + kv + "': expected NAME=VALUE");

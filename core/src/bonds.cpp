@@ -6,16 +6,17 @@
 namespace dem {
 
 std::size_t Bonds::count(BondStatus s) const {
-  return static_cast<std::size_t>(std::count(status.begin(), status.end(), s));
+  if (s == BondStatus::Intact || s == BondStatus::Unbonded)
+    return static_cast<std::size_t>(std::count(status.begin(), status.end(), s));
+  return static_cast<std::size_t>(
+      std::count_if(events.begin(), events.end(), [s](const BreakEvent& e) { return e.mode == s; }));
 }
 
 void Bonds::clear() {
   ends.clear();
   rest_distance_m.clear();
-  strength.clear();
-  constants.clear();
-  state.clear();
   status.clear();
+  engaged.clear();
   events.clear();
 }
 

@@ -80,7 +80,8 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
   }
   const Reader r{source};
   SimulationConfig c = default_simulation_config();
-  r.check_keys(root, "", {"mix", "data", "seed", "specimen", "genesis", "contact", "bond", "wall", "test"});
+  r.check_keys(root, "", {"mix", "data", "seed", "specimen", "genesis", "contact", "bond", "flat_joint", "wall",
+                         "test"});
   c.mix = r.text(root, "", "mix");
   if (auto d = r.text(root, "", "data")) {
     std::filesystem::path p(*d);
@@ -134,7 +135,12 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
   if (const auto* t = r.section(root, "bond")) {
     r.check_keys(*t, "bond.", {"radius_multiplier", "effective_modulus_gpa", "stiffness_ratio", "moment_factor",
                                "tensile_strength_mpa", "tensile_sdev_fraction", "cohesion_mpa", "cohesion_ratio",
-                               "cohesion_sdev_fraction", "friction_angle_deg"});
+                               "cohesion_sdev_fraction", "friction_angle_deg", "model"});
+    if (auto s = r.text(*t, "bond.", "model")) {
+      const auto kind = bond::parse_bond_model(*s);
+      if (!kind) r.fail(*t->get("model"), "bond.model", "expected \"parallel\" or \"flat-joint\"");
+      m.bond_model = *kind;
+    }
     set(m.bond.radius_multiplier, r.number(*t, "bond.", "radius_multiplier", 0, 10, true));
     set(m.bond.effective_modulus_pa, r.number(*t, "bond.", "effective_modulus_gpa", 0, 1e4, true), units::kGPa);
     set(m.bond.stiffness_ratio, r.number(*t, "bond.", "stiffness_ratio", 0, 100, true));
@@ -147,6 +153,46 @@ SimulationConfig parse_simulation_config(std::string_view text, const std::files
     c.cohesion_ratio = r.number(*t, "bond.", "cohesion_ratio", 0, 100, true);
     set(m.bond.cohesion_sdev_fraction, r.number(*t, "bond.", "cohesion_sdev_fraction", 0, 10));
     set(m.bond.friction_angle_rad, r.number(*t, "bond.", "friction_angle_deg", 0, 89.99), units::kPi / 180.0);
+  }
+  if (const auto* t = r.section(root, "flat_joint")) {
+    FlatJointParams& j = m.flat_joint;
+    const std::string p = "flat_joint.";
+    r.check_keys(*t, p, {"radius_multiplier", "radial_elements", "circumferential_elements", "effective_modulus_gpa",
+                         "stiffness_ratio", "tensile_strength_mpa", "tensile_sdev_fraction", "cohesion_mpa",
+                         "cohesion_sdev_fraction", "friction_angle_deg", "friction", "bonded_fraction",
+                         "gapped_fraction", "slit_fraction", "gap_ratio", "damaged_element_fraction"});
+    if (m.bond_model != bond::BondModelKind::FlatJoint)
+      r.fail(*root.get("flat_joint"), "flat_joint", "a [flat_joint] table needs [bond] model = \"flat-joint\"");
+    set(j.radius_multiplier, r.number(*t, p, "radius_multiplier", 0, 10, true));
+    if (auto v = r.number(*t, p, "radial_elements", 1, 16)) j.radial_elements = static_cast<int>(*v);
+    if (auto v = r.number(*t, p, "circumferential_elements", 1, 64)) j.circumferential_elements = static_cast<int>(*v);
+    set(j.effective_modulus_pa, r.number(*t, p, "effective_modulus_gpa", 0, 1e4, true), units::kGPa);
+    set(j.stiffness_ratio, r.number(*t, p, "stiffness_ratio", 0, 100, true));
+    if (auto v = r.number(*t, p, "tensile_strength_mpa", 0, 1e5, true)) c.fj_tensile_pa = *v * units::kMPa;
+    set(j.tensile_sdev_fraction, r.number(*t, p, "tensile_sdev_fraction", 0, 10));
+    if (auto v = r.number(*t, p, "cohesion_mpa", 0, 1e5, true)) c.fj_cohesion_pa = *v * units::kMPa;
+    set(j.cohesion_sdev_fraction, r.number(*t, p, "cohesion_sdev_fraction", 0, 10));
+    set(j.friction_angle_rad, r.number(*t, p, "friction_angle_deg", 0, 89.99), units::kPi / 180.0);
+    set(j.friction, r.number(*t, p, "friction", 0, 10));
+    set(j.bonded_fraction, r.number(*t, p, "bonded_fraction", 0, 1));
+    set(j.gapped_fraction, r.number(*t, p, "gapped_fraction", 0, 1));
+    set(j.slit_fraction, r.number(*t, p, "slit_fraction", 0, 1));
+    set(j.gap_ratio, r.number(*t, p, "gap_ratio", 0, 1));
+    set(j.damaged_element_fraction, r.number(*t, p, "damaged_element_fraction", 0, 1));
+    for (const char* k : {"radial_elements", "circumferential_elements"}) {
+      const toml::node* n = t->get(k);
+      if (n && n->value<double>() && std::floor(*n->value<double>()) != *n->value<double>())
+        r.fail(*n, p + k, "expected a whole number");
+    }
+    if (j.bonded_fraction + j.gapped_fraction + j.slit_fraction > 1.0 + 1e-12) {
+      const toml::node* last = t->get("slit_fraction") ? t->get("slit_fraction")
+                               : t->get("gapped_fraction") ? t->get("gapped_fraction")
+                                                           : t->get("bonded_fraction");
+      std::ostringstream s;
+      s << "bonded_fraction + gapped_fraction + slit_fraction = "
+        << j.bonded_fraction + j.gapped_fraction + j.slit_fraction << " exceeds 1";
+      r.fail(last ? *last : *root.get("flat_joint"), "flat_joint", s.str());
+    }
   }
   if (const auto* t = r.section(root, "wall")) {
     r.check_keys(*t, "wall.", {"modulus_gpa", "friction"});

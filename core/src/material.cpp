@@ -49,6 +49,35 @@ std::vector<std::string> ParallelBondParams::validate() const {
   return e;
 }
 
+std::vector<std::string> FlatJointParams::validate() const {
+  std::vector<std::string> e;
+  positive(e, "flat_joint.radius_multiplier", radius_multiplier);
+  if (radial_elements < 1 || radial_elements > 16)
+    e.push_back("flat_joint.radial_elements = " + std::to_string(radial_elements) + " outside [1, 16]");
+  if (circumferential_elements < 1 || circumferential_elements > 64)
+    e.push_back("flat_joint.circumferential_elements = " + std::to_string(circumferential_elements) + " outside [1, 64]");
+  positive(e, "flat_joint.effective_modulus_pa", effective_modulus_pa);
+  positive(e, "flat_joint.stiffness_ratio", stiffness_ratio);
+  positive(e, "flat_joint.tensile_strength_pa", tensile_strength_pa);
+  in_range(e, "flat_joint.tensile_sdev_fraction", tensile_sdev_fraction, 0.0, 10.0, false);
+  positive(e, "flat_joint.cohesion_pa", cohesion_pa);
+  in_range(e, "flat_joint.cohesion_sdev_fraction", cohesion_sdev_fraction, 0.0, 10.0, false);
+  in_range(e, "flat_joint.friction_angle_rad", friction_angle_rad, 0.0, 1.5707963267948966, true);
+  in_range(e, "flat_joint.friction", friction, 0.0, 10.0, false);
+  in_range(e, "flat_joint.bonded_fraction", bonded_fraction, 0.0, 1.0, false);
+  in_range(e, "flat_joint.gapped_fraction", gapped_fraction, 0.0, 1.0, false);
+  in_range(e, "flat_joint.slit_fraction", slit_fraction, 0.0, 1.0, false);
+  if (bonded_fraction + gapped_fraction + slit_fraction > 1.0 + 1e-12) {
+    std::ostringstream s;
+    s << "flat_joint fractions bonded + gapped + slit = " << bonded_fraction + gapped_fraction + slit_fraction
+      << " exceed 1";
+    e.push_back(s.str());
+  }
+  in_range(e, "flat_joint.gap_ratio", gap_ratio, 0.0, 1.0, false);
+  in_range(e, "flat_joint.damaged_element_fraction", damaged_element_fraction, 0.0, 1.0, false);
+  return e;
+}
+
 std::vector<std::string> WallParams::validate() const {
   std::vector<std::string> e;
   positive(e, "wall.modulus_pa", modulus_pa);
@@ -59,6 +88,8 @@ std::vector<std::string> WallParams::validate() const {
 std::vector<std::string> MaterialParams::validate() const {
   std::vector<std::string> e = contact.validate();
   for (auto& s : bond.validate()) e.push_back(std::move(s));
+  if (bond_model == bond::BondModelKind::FlatJoint)
+    for (auto& s : flat_joint.validate()) e.push_back(std::move(s));
   for (auto& s : wall.validate()) e.push_back(std::move(s));
   in_range(e, "local_damping", local_damping, 0.0, 1.0, true);
   return e;
@@ -73,6 +104,12 @@ void MaterialParams::require_valid() const {
 }
 
 MaterialParams with_bond_strength(MaterialParams p, double sigma_pb_pa) {
+  if (p.bond_model == bond::BondModelKind::FlatJoint) {
+    const double r = p.flat_joint.cohesion_pa / p.flat_joint.tensile_strength_pa;
+    p.flat_joint.tensile_strength_pa = sigma_pb_pa;
+    p.flat_joint.cohesion_pa = r * sigma_pb_pa;
+    return p;
+  }
   const double ratio = p.bond.cohesion_pa / p.bond.tensile_strength_pa;
   p.bond.tensile_strength_pa = sigma_pb_pa;
   p.bond.cohesion_pa = ratio * sigma_pb_pa;

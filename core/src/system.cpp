@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "dem/bond/parallel_bond.hpp"
 #include "dem/contact/linear_contact.hpp"
@@ -15,15 +17,6 @@
 
 namespace dem {
 namespace {
-
-double truncated_normal(Rng& rng, double mean, double sdev_fraction) {
-  if (sdev_fraction <= 0.0) return mean;
-  for (int k = 0; k < 1000; ++k) {
-    const double v = mean * (1.0 + sdev_fraction * rng.normal());
-    if (v > 0.0) return v;
-  }
-  return mean * 1e-3;
-}
 
 // Branch-free sign (0 at 0): the damping signs are unpredictable, a branch would mispredict often.
 double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
@@ -40,23 +33,31 @@ int System::threads_used() const { return threads > 0 ? threads : omp_get_max_th
 
 std::size_t System::install_bonds(double gap_tolerance_m, std::uint64_t seed) {
   bonds.clear();
+  if (material.bond_model == bond::BondModelKind::FlatJoint) {
+    bonds.model.emplace<bond::FlatJointModel>().reset(material.flat_joint);
+  } else {
+    bonds.model.emplace<bond::ParallelBondModel>().reset(material.bond);
+  }
   const auto& p = particles;
   const auto candidates = find_pairs(p.position_m, p.radius_m, gap_tolerance_m);
-  Rng rng(seed, "bond-strengths");
-  for (const Pair& pr : candidates) {
-    const double d = norm(p.position_m[pr[1]] - p.position_m[pr[0]]);
-    if (d - p.radius_m[pr[0]] - p.radius_m[pr[1]] > gap_tolerance_m) continue;
-    bonds.ends.push_back(pr);
-    bonds.rest_distance_m.push_back(d);
-    const double sc = truncated_normal(rng, material.bond.tensile_strength_pa, material.bond.tensile_sdev_fraction);
-    const double c = truncated_normal(rng, material.bond.cohesion_pa, material.bond.cohesion_sdev_fraction);
-    bonds.strength.push_back({sc, c});
-    bonds.constants.push_back(bond::bond_constants(
-        material.bond, p.radius_m[pr[0]], p.radius_m[pr[1]],
-        contact::linear_normal_stiffness(material.contact, p.radius_m[pr[0]], p.radius_m[pr[1]])));
-    bonds.state.emplace_back();
-    bonds.status.push_back(BondStatus::Intact);
-  }
+  std::visit(
+      [&](auto& model) {
+        Rng rng(seed, std::decay_t<decltype(model)>::kRandomStream);
+        for (const Pair& pr : candidates) {
+          const Vec3 dv = p.position_m[pr[1]] - p.position_m[pr[0]];
+          const double d = norm(dv);
+          const double ri = p.radius_m[pr[0]], rj = p.radius_m[pr[1]];
+          if (d - ri - rj > gap_tolerance_m) continue;
+          const bond::BondSite site{ri, rj, d, dv * (1.0 / d), contact::linear_normal_stiffness(material.contact, ri, rj)};
+          const auto status = model.install(site, rng);
+          if (!status) continue;
+          bonds.ends.push_back(pr);
+          bonds.rest_distance_m.push_back(d);
+          bonds.status.push_back(*status);
+          bonds.engaged.push_back(1);
+        }
+      },
+      bonds.model);
   neighbors_valid_ = false;
   return bonds.size();
 }
@@ -79,16 +80,20 @@ double System::critical_time_step(double safety, int assumed_coordination) const
   };
   const auto pairs = find_pairs(p.position_m, p.radius_m, 0.0);
   for (const Pair& pr : pairs) add_contact(pr[0], pr[1]);
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (bonds.status[b] != BondStatus::Intact) continue;
-    const auto [i, j] = bonds.ends[b];
-    const auto& c = bonds.constants[b];
-    for (std::uint32_t a : {i, j}) {
-      kt[a] += c.kn_area + c.ks_area;
-      kr[a] += c.kn_inertia + c.ks_polar + c.ks_area * p.radius_m[a] * p.radius_m[a];
-      ++links[a];
-    }
-  }
+  std::visit(
+      [&](const auto& model) {
+        for (std::size_t b = 0; b < bonds.size(); ++b) {
+          if (!bonds.engaged[b]) continue;
+          const auto [i, j] = bonds.ends[b];
+          for (std::uint32_t a : {i, j}) {
+            const bond::LinkStiffness k = model.stiffness(b, p.radius_m[a]);
+            kt[a] += k.translational_n_per_m;
+            kr[a] += k.rotational_nm_per_rad;
+            ++links[a];
+          }
+        }
+      },
+      bonds.model);
   double dt = std::numeric_limits<double>::max();
   for (std::size_t i = 0; i < n; ++i) {
     const double r = p.radius_m[i];
@@ -120,7 +125,7 @@ void System::rebuild_neighbors() {
 
   std::vector<Pair> intact;
   for (std::size_t b = 0; b < bonds.size(); ++b)
-    if (bonds.status[b] == BondStatus::Intact) intact.push_back(bonds.ends[b]);
+    if (bonds.engaged[b]) intact.push_back(bonds.ends[b]);
   std::sort(intact.begin(), intact.end());
   std::vector<Pair> fresh = merge_pairs(find_pairs(p.position_m, p.radius_m, skin_m, threads_used()), intact);
 
@@ -143,7 +148,7 @@ void System::rebuild_neighbors() {
     std::vector<std::pair<Pair, std::int32_t>> by_pair;
     by_pair.reserve(bonds.size());
     for (std::size_t b = 0; b < bonds.size(); ++b)
-      if (bonds.status[b] == BondStatus::Intact) by_pair.push_back({bonds.ends[b], static_cast<std::int32_t>(b)});
+      if (bonds.engaged[b]) by_pair.push_back({bonds.ends[b], static_cast<std::int32_t>(b)});
     std::sort(by_pair.begin(), by_pair.end());
     for (std::size_t a = 0, b = 0; a < fresh.size() && b < by_pair.size();) {
       if (by_pair[b].first < fresh[a]) {
@@ -211,13 +216,17 @@ void System::rebuild_neighbors() {
 }
 
 void System::compute_interactions() {
+  std::visit([this](auto& model) { compute_interactions_with(model); }, bonds.model);
+}
+
+// One pass over the pairs for the installed bond model (one dispatch per step, none per pair).
+template <class Model>
+void System::compute_interactions_with(Model& model) {
   const auto& p = particles;
   const std::size_t m = pair_.size();
   const double dt = dt_s;
   const ContactParams& cp = material.contact;
-  const ParallelBondParams& bp = material.bond;
   const int nthreads = threads_used();
-  const double tan_phi = std::tan(bp.friction_angle_rad);
   auto& broken = broken_scratch_;
   broken.resize(static_cast<std::size_t>(nthreads));
   for (auto& v : broken) v.clear();
@@ -226,7 +235,7 @@ void System::compute_interactions() {
     const std::uint32_t i = pair_[k][0], j = pair_[k][1];
     const double ri = p.radius_m[i], rj = p.radius_m[j];
     const std::int32_t b = bond_of_[k];
-    const bool bonded = b >= 0 && bonds.status[static_cast<std::size_t>(b)] == BondStatus::Intact;
+    const bool bonded = b >= 0 && bonds.engaged[static_cast<std::size_t>(b)];
     const Vec3 d = p.position_m[j] - p.position_m[i];
     if (!bonded && norm2(d) >= (ri + rj) * (ri + rj)) {
       shear_force_[k] = {};
@@ -239,27 +248,16 @@ void System::compute_interactions() {
         contact::pair_geometry(p.position_m[i], p.position_m[j], p.velocity_mps[i], p.velocity_mps[j],
                                p.angular_velocity_radps[i], p.angular_velocity_radps[j], ri, rj, dt);
     Vec3 f{}, mom{};
-    if (g.gap_m < 0.0) {
-      const double kn = bonded ? bonds.constants[static_cast<std::size_t>(b)].contact_kn
-                               : contact::linear_normal_stiffness(cp, ri, rj);
+    if (g.gap_m < 0.0 && (Model::kWithLinearContact || !bonded)) {
+      const double kn = bonded ? model.contact_kn(static_cast<std::size_t>(b)) : contact::linear_normal_stiffness(cp, ri, rj);
       f += contact::linear_contact_force(cp, kn, g, shear_force_[k], dt);
     } else {
       shear_force_[k] = {};
     }
     if (bonded) {
-      const auto bi = static_cast<std::size_t>(b);
-      bond::BondState& st = bonds.state[bi];
-      const BondStatus status = bond::update_bond(bp.moment_factor, bonds.constants[bi], bonds.rest_distance_m[bi],
-                                                  bonds.strength[bi], g, st, tan_phi);
-      if (status != BondStatus::Intact) {
-        bonds.status[bi] = status;
-        const Vec3 where = p.position_m[i] + g.normal * g.lever_i_m;
-        broken[static_cast<std::size_t>(omp_get_thread_num())].push_back(
-            {time_s, where, static_cast<std::uint32_t>(bi), status});
-      } else {
-        f += bond::bond_force_on_i(st, g);
-        mom += bond::bond_moment_on_i(st, g);
-      }
+      const bond::StepSite at{time_s, p.position_m[i] + g.normal * g.lever_i_m};
+      model.update(static_cast<std::size_t>(b), g, at, bonds, f, mom,
+                   broken[static_cast<std::size_t>(omp_get_thread_num())]);
     }
     out_force_[k] = f;
     out_torque_i_[k] = cross(g.normal * g.lever_i_m, f) + mom;
@@ -270,7 +268,9 @@ void System::compute_interactions() {
   if (nb > 0) {
     std::vector<BreakEvent> all;
     for (auto& v : broken) all.insert(all.end(), v.begin(), v.end());
-    std::sort(all.begin(), all.end(), [](const BreakEvent& a, const BreakEvent& c) { return a.bond < c.bond; });
+    std::sort(all.begin(), all.end(), [](const BreakEvent& a, const BreakEvent& c) {
+      return a.bond != c.bond ? a.bond < c.bond : a.element < c.element;
+    });
     bonds.events.insert(bonds.events.end(), all.begin(), all.end());
   }
 }
@@ -440,27 +440,27 @@ Energies System::energies() const {
     e.kinetic_j += 0.5 * p.mass_kg[i] * norm2(p.velocity_mps[i]) +
                    0.5 / p.inv_inertia_per_kgm2[i] * norm2(p.angular_velocity_radps[i]);
   }
+  // Pairs whose engaged bond replaces the linear contact (flat joint) carry no contact energy.
+  const bool bond_replaces_contact =
+      std::visit([](const auto& model) { return !std::decay_t<decltype(model)>::kWithLinearContact; }, bonds.model);
   for (std::size_t k = 0; k < pair_.size(); ++k) {
     const auto [i, j] = pair_[k];
     const double ri = p.radius_m[i], rj = p.radius_m[j];
     const double gap = norm(p.position_m[j] - p.position_m[i]) - ri - rj;
-    if (gap < 0.0) {
+    const bool replaced =
+        bond_replaces_contact && k < bond_of_.size() && bond_of_[k] >= 0 && bonds.engaged[static_cast<std::size_t>(bond_of_[k])];
+    if (gap < 0.0 && !replaced) {
       const double kn = contact::linear_normal_stiffness(material.contact, ri, rj);
       const double ks = kn / material.contact.stiffness_ratio;
       e.contact_strain_j += 0.5 * kn * gap * gap + 0.5 * norm2(shear_force_[k]) / ks;
     }
   }
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (bonds.status[b] != BondStatus::Intact) continue;
-    const auto [i, j] = bonds.ends[b];
-    const double ri = p.radius_m[i], rj = p.radius_m[j];
-    const auto& c = bonds.constants[b];
-    const auto& st = bonds.state[b];
-    e.bond_strain_j += 0.5 * st.normal_force_n * st.normal_force_n / c.kn_area +
-                       0.5 * norm2(st.shear_force_n) / c.ks_area +
-                       0.5 * st.twist_moment_nm * st.twist_moment_nm / c.ks_polar +
-                       0.5 * norm2(st.bend_moment_nm) / c.kn_inertia;
-  }
+  std::visit(
+      [&](const auto& model) {
+        for (std::size_t b = 0; b < bonds.size(); ++b)
+          if (bonds.engaged[b]) e.bond_strain_j += model.strain_energy(b);
+      },
+      bonds.model);
   for (const Wall& w : walls) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       Vec3 n;
@@ -495,7 +495,7 @@ std::vector<std::uint32_t> System::coordination() const {
   const auto& p = particles;
   for (std::size_t k = 0; k < pair_.size(); ++k) {
     const auto [i, j] = pair_[k];
-    const bool bonded = bond_of_[k] >= 0 && bonds.status[static_cast<std::size_t>(bond_of_[k])] == BondStatus::Intact;
+    const bool bonded = bond_of_[k] >= 0 && bonds.engaged[static_cast<std::size_t>(bond_of_[k])];
     const double gap = norm(p.position_m[j] - p.position_m[i]) - p.radius_m[i] - p.radius_m[j];
     if (bonded || gap < 0.0) {
       ++z[i];
@@ -508,7 +508,7 @@ std::vector<std::uint32_t> System::coordination() const {
 std::size_t System::active_interaction_count() const {
   std::size_t c = 0;
   for (std::size_t k = 0; k < out_force_.size(); ++k)
-    if (norm2(out_force_[k]) > 0.0 || (bond_of_[k] >= 0 && bonds.status[static_cast<std::size_t>(bond_of_[k])] == BondStatus::Intact)) ++c;
+    if (norm2(out_force_[k]) > 0.0 || (bond_of_[k] >= 0 && bonds.engaged[static_cast<std::size_t>(bond_of_[k])])) ++c;
   return c;
 }
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Google Benchmark of the DEM step on a bonded 150 mm cube (Gravel A grading, seed 1): reports
 // ns per interaction-step (interactions = intact bonds + overlapping contacts, as YADE counts them)
-// and ns per particle-step, for 1 and 2 threads. Run: build/tests/bench_step [--benchmark_filter=...]
+// and ns per particle-step, for 1 and 2 threads, with the parallel bond (BM_BondedSpecimenStep) and
+// the flat joint (BM_FlatJointSpecimenStep, PFC default 1 x 3 elements, same packing). Run: build/tests/bench_step [--benchmark_filter=...]
 // Particle count: DEMCAL_BENCH_PARTICLES (default 2000).
 #include <benchmark/benchmark.h>
 
@@ -36,9 +37,11 @@ const Fixture& fixture() {
   return *f;
 }
 
-void BM_BondedSpecimenStep(benchmark::State& state) {
+void bonded_step(benchmark::State& state, dem::bond::BondModelKind model) {
   const Fixture& fx = fixture();
-  dem::MaterialParams m = dem::with_bond_strength({}, 24.5e6);
+  dem::MaterialParams m;
+  m.bond_model = model;
+  m = dem::with_bond_strength(m, 24.5e6);
   dem::System s = dem::lab::make_bonded_specimen(fx.packing, fx.density, m, 1, static_cast<int>(state.range(0)));
   s.dt_s = s.critical_time_step(0.5, 1);
   const double v = 0.5 * 0.5 * 0.15;  // platens closing at 0.5 /s, as in the UCS test
@@ -59,6 +62,9 @@ void BM_BondedSpecimenStep(benchmark::State& state) {
   state.counters["ns_per_particle_step"] =
       benchmark::Counter(particles, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
+void BM_BondedSpecimenStep(benchmark::State& state) { bonded_step(state, dem::bond::BondModelKind::Parallel); }
+void BM_FlatJointSpecimenStep(benchmark::State& state) { bonded_step(state, dem::bond::BondModelKind::FlatJoint); }
+BENCHMARK(BM_FlatJointSpecimenStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_BondedSpecimenStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime()->MinTime(2.0);
 
 }  // namespace

@@ -146,7 +146,7 @@ TEST(TwoSphere, TensileBreakAtSigmaCTimesArea) {
   const double f_strength = m.bond.tensile_strength_pa * p.area;
   EXPECT_GE(f_break, f_strength * (1 - 1e-9));
   EXPECT_LT(f_break - p.kn_bar * p.area * v * p.sys.dt_s, f_strength);
-  EXPECT_EQ(p.sys.bonds.state[0].normal_force_n, 0.0);  // a broken bond carries nothing
+  EXPECT_EQ(p.sys.bonds.as<dem::bond::ParallelBondModel>().state[0].normal_force_n, 0.0);  // a broken bond carries nothing
 }
 
 TEST(TwoSphere, BendingBreakScalesWithMomentFactorBeta) {
@@ -178,7 +178,7 @@ TEST(TwoSphere, ShearBreakAtMohrCoulombLimit) {
   const double dn = 2e6 / p.kn_bar;
   const int n = 100;
   drive(p, {-dn / (n * p.sys.dt_s), 0, 0}, {}, {}, n);
-  const double sigma_n = p.sys.bonds.state[0].normal_force_n / p.area;
+  const double sigma_n = p.sys.bonds.as<dem::bond::ParallelBondModel>().state[0].normal_force_n / p.area;
   ASSERT_NEAR(sigma_n, -2e6, 1e-6 * 2e6);
   const double v = 1e-3;
   p.sys.particles.velocity_mps[1] = {0, v, 0};

@@ -11,6 +11,7 @@
 
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
+#include "dem/io/record_h5.hpp"
 
 namespace calib::study {
 namespace {
@@ -105,24 +106,7 @@ void write_study_root(hid_t root, const std::string& schema, const std::string& 
   h5::write_attr(root, "strain_rate_per_s", b.uniaxial.strain_rate_per_s);
 }
 
-void write_material_attrs(hid_t g, const dem::MaterialParams& m) {
-  using h5::write_attr;
-  write_attr(g, "contact_effective_modulus_pa", m.contact.effective_modulus_pa);
-  write_attr(g, "contact_stiffness_ratio", m.contact.stiffness_ratio);
-  write_attr(g, "contact_friction", m.contact.friction);
-  write_attr(g, "bond_radius_multiplier", m.bond.radius_multiplier);
-  write_attr(g, "bond_effective_modulus_pa", m.bond.effective_modulus_pa);
-  write_attr(g, "bond_stiffness_ratio", m.bond.stiffness_ratio);
-  write_attr(g, "bond_moment_factor", m.bond.moment_factor);
-  write_attr(g, "bond_tensile_strength_pa", m.bond.tensile_strength_pa);
-  write_attr(g, "bond_tensile_sdev_fraction", m.bond.tensile_sdev_fraction);
-  write_attr(g, "bond_cohesion_pa", m.bond.cohesion_pa);
-  write_attr(g, "bond_cohesion_sdev_fraction", m.bond.cohesion_sdev_fraction);
-  write_attr(g, "bond_friction_angle_rad", m.bond.friction_angle_rad);
-  write_attr(g, "wall_modulus_pa", m.wall.modulus_pa);
-  write_attr(g, "wall_friction", m.wall.friction);
-  write_attr(g, "local_damping", m.local_damping);
-}
+void write_material_attrs(hid_t g, const dem::MaterialParams& m) { dem::io::write_material_attrs(g, m); }
 
 void write_runs_group(hid_t root, const std::vector<UcsTask>& tasks, const std::vector<UcsOutcome>& runs,
                       const std::vector<std::size_t>& point) {

@@ -15,11 +15,15 @@ using dem::MaterialParams;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // The table (add a parameter here only). Lambdas without captures convert to the function pointers.
-const std::array<MicroParameter, 16> kParameters{{
+const std::array<MicroParameter, 28> kParameters{{
     {"bond_strength_mpa", "MPa",
      "mean bond tensile strength sigma_c with the cohesion c scaled by the same factor (c/sigma_c kept; "
      "the calibration variable sigma_pb of seed 000)",
-     dem::units::kMPa, 5.0, [](const MaterialParams& m) { return m.bond.tensile_strength_pa; },
+     dem::units::kMPa, 5.0,
+     [](const MaterialParams& m) {
+       return m.bond_model == dem::bond::BondModelKind::FlatJoint ? m.flat_joint.tensile_strength_pa
+                                                                  : m.bond.tensile_strength_pa;
+     },
      [](MaterialParams& m, double v) { m = dem::with_bond_strength(m, v); }},
     {"bond_tensile_strength_mpa", "MPa", "mean bond tensile strength sigma_c alone", dem::units::kMPa, 5.0,
      [](const MaterialParams& m) { return m.bond.tensile_strength_pa; },
@@ -52,6 +56,43 @@ const std::array<MicroParameter, 16> kParameters{{
     {"bond_moment_factor", "", "moment contribution factor beta_bar in [0, 1]", 1.0, 0.25,
      [](const MaterialParams& m) { return m.bond.moment_factor; },
      [](MaterialParams& m, double v) { m.bond.moment_factor = v; }},
+    // Flat joint (Potyondy 2012), used with --bond-model flat-joint.
+    {"fj_tensile_strength_mpa", "MPa", "flat-joint element tensile strength sigma_c alone", dem::units::kMPa, 5.0,
+     [](const MaterialParams& m) { return m.flat_joint.tensile_strength_pa; },
+     [](MaterialParams& m, double v) { m.flat_joint.tensile_strength_pa = v; }},
+    {"fj_cohesion_mpa", "MPa", "flat-joint element cohesion c alone", dem::units::kMPa, 5.0,
+     [](const MaterialParams& m) { return m.flat_joint.cohesion_pa; },
+     [](MaterialParams& m, double v) { m.flat_joint.cohesion_pa = v; }},
+    {"fj_strength_sdev_percent", "%", "standard deviation of the flat-joint sigma_c and c as % of their means", 0.01,
+     10.0, [](const MaterialParams& m) { return m.flat_joint.tensile_sdev_fraction; },
+     [](MaterialParams& m, double v) { m.flat_joint.tensile_sdev_fraction = m.flat_joint.cohesion_sdev_fraction = v; }},
+    {"fj_friction_angle_deg", "deg", "flat-joint bonded friction angle phi (tau_c = c - sigma tan phi)", kDeg, 10.0,
+     [](const MaterialParams& m) { return m.flat_joint.friction_angle_rad; },
+     [](MaterialParams& m, double v) { m.flat_joint.friction_angle_rad = v; }},
+    {"fj_friction", "", "friction coefficient mu of unbonded flat-joint elements", 1.0, 0.1,
+     [](const MaterialParams& m) { return m.flat_joint.friction; },
+     [](MaterialParams& m, double v) { m.flat_joint.friction = v; }},
+    {"fj_bonded_fraction", "", "share phi_B of installed contacts that are bonded flat joints", 1.0, 0.1,
+     [](const MaterialParams& m) { return m.flat_joint.bonded_fraction; },
+     [](MaterialParams& m, double v) { m.flat_joint.bonded_fraction = v; }},
+    {"fj_gapped_fraction", "", "share phi_G of installed contacts that are gapped (unbonded, opened by g0)", 1.0, 0.1,
+     [](const MaterialParams& m) { return m.flat_joint.gapped_fraction; },
+     [](MaterialParams& m, double v) { m.flat_joint.gapped_fraction = v; }},
+    {"fj_slit_fraction", "", "share phi_S of installed contacts that are slit (unbonded, closed)", 1.0, 0.1,
+     [](const MaterialParams& m) { return m.flat_joint.slit_fraction; },
+     [](MaterialParams& m, double v) { m.flat_joint.slit_fraction = v; }},
+    {"fj_gap_ratio", "", "installation gap of gapped contacts g0 / min(Ri, Rj)", 1.0, 0.01,
+     [](const MaterialParams& m) { return m.flat_joint.gap_ratio; },
+     [](MaterialParams& m, double v) { m.flat_joint.gap_ratio = v; }},
+    {"fj_radius_multiplier", "", "flat-joint radius multiplier lambda (R = lambda min(Ri, Rj))", 1.0, 0.25,
+     [](const MaterialParams& m) { return m.flat_joint.radius_multiplier; },
+     [](MaterialParams& m, double v) { m.flat_joint.radius_multiplier = v; }},
+    {"fj_modulus_gpa", "GPa", "flat-joint effective modulus E* (kn = E* / (Ri + Rj))", dem::units::kGPa, 5.0,
+     [](const MaterialParams& m) { return m.flat_joint.effective_modulus_pa; },
+     [](MaterialParams& m, double v) { m.flat_joint.effective_modulus_pa = v; }},
+    {"fj_stiffness_ratio", "", "flat-joint normal-to-shear stiffness ratio kappa*", 1.0, 0.5,
+     [](const MaterialParams& m) { return m.flat_joint.stiffness_ratio; },
+     [](MaterialParams& m, double v) { m.flat_joint.stiffness_ratio = v; }},
     {"contact_modulus_gpa", "GPa", "contact effective modulus E_c (kn = E_c pi rmin^2 / (Ri + Rj))",
      dem::units::kGPa, 5.0, [](const MaterialParams& m) { return m.contact.effective_modulus_pa; },
      [](MaterialParams& m, double v) { m.contact.effective_modulus_pa = v; }},

@@ -1,36 +1,30 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Parallel bonds as a structure of arrays; ends[b][0] < ends[b][1] is an invariant.
-#include <array>
+/// The bonds of a System: the model-independent table (ends, rest distance, status, engaged, break
+/// records) plus the selected model's per-bond arrays (bond/registry.hpp). ends[b][0] < ends[b][1].
 #include <cstddef>
-#include <cstdint>
-#include <vector>
+#include <variant>
 
-#include "dem/bond/parallel_bond.hpp"
-#include "dem/vec3.hpp"
+#include "dem/bond/registry.hpp"
 
 namespace dem {
 
 using bond::BondStatus;
+using bond::BreakEvent;
 
-struct BreakEvent {
-  double time_s = 0.0;
-  Vec3 position_m;  ///< contact point at the moment of failure
-  std::uint32_t bond = 0;
-  BondStatus mode = BondStatus::Intact;
-};
-
-struct Bonds {
-  std::vector<std::array<std::uint32_t, 2>> ends;
-  std::vector<double> rest_distance_m;
-  std::vector<bond::BondStrength> strength;
-  std::vector<bond::BondConstants> constants;  ///< stiffness and section, fixed at installation
-  std::vector<bond::BondState> state;
-  std::vector<BondStatus> status;
-  std::vector<BreakEvent> events;  ///< in order of time, then bond index
+struct Bonds : bond::BondTable {
+  bond::BondModels model;
 
   [[nodiscard]] std::size_t size() const { return ends.size(); }
+  /// Failures in mode `s` so far: broken bonds (parallel) or broken elements (flat joint), counted from
+  /// the break records; for Intact/Unbonded, the interfaces in that status now.
   [[nodiscard]] std::size_t count(BondStatus s) const;
+  [[nodiscard]] bond::BondModelKind kind() const { return static_cast<bond::BondModelKind>(model.index()); }
+  /// The arrays of model M (std::bad_variant_access if another model is installed).
+  template <class M>
+  [[nodiscard]] M& as() { return std::get<M>(model); }
+  template <class M>
+  [[nodiscard]] const M& as() const { return std::get<M>(model); }
   void clear();
 };
 

@@ -20,6 +20,8 @@ struct SimulationConfig {
   std::optional<double> pb_strength_pa;       ///< mean bond tensile strength (the calibration variable)
   std::optional<double> cohesion_ratio;       ///< c / sigma_c, applied after the strength is set
   std::optional<double> cohesion_pa;          ///< absolute c ([bond] cohesion_mpa), applied after the strength is set
+  std::optional<double> fj_tensile_pa;        ///< [flat_joint] tensile_strength_mpa, wins over pb_strength_pa
+  std::optional<double> fj_cohesion_pa;       ///< [flat_joint] cohesion_mpa
   std::uint64_t seed = 1;
   GenesisOptions genesis;
   MaterialParams material;

@@ -55,4 +55,15 @@ class Rng {
   std::uint64_t s_[4]{};
 };
 
+/// mean * (1 + sdev_fraction N(0,1)), redrawn until > 0 (1000 tries, then mean / 1000): the bond
+/// strength draw of Potyondy & Cundall 2004 (normal distribution truncated at zero).
+inline double truncated_normal(Rng& rng, double mean, double sdev_fraction) {
+  if (sdev_fraction <= 0.0) return mean;
+  for (int k = 0; k < 1000; ++k) {
+    const double v = mean * (1.0 + sdev_fraction * rng.normal());
+    if (v > 0.0) return v;
+  }
+  return mean * 1e-3;
+}
+
 }  // namespace dem

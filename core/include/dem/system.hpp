@@ -99,6 +99,8 @@ class System {
  private:
   void rebuild_neighbors();
   void compute_interactions();
+  template <class Model>
+  void compute_interactions_with(Model& model);
   void compute_walls();
   bool integrate();
 

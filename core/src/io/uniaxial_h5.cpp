@@ -45,6 +45,26 @@ void write_material_attrs(hid_t g, const MaterialParams& m) {
   write_attr(g, "bond_cohesion_pa", m.bond.cohesion_pa);
   write_attr(g, "bond_cohesion_sdev_fraction", m.bond.cohesion_sdev_fraction);
   write_attr(g, "bond_friction_angle_rad", m.bond.friction_angle_rad);
+  write_attr(g, "bond_model", std::string(bond::to_string(m.bond_model)));
+  if (m.bond_model == bond::BondModelKind::FlatJoint) {
+    const FlatJointParams& j = m.flat_joint;
+    write_attr(g, "flat_joint_radius_multiplier", j.radius_multiplier);
+    write_attr(g, "flat_joint_radial_elements", static_cast<std::int64_t>(j.radial_elements));
+    write_attr(g, "flat_joint_circumferential_elements", static_cast<std::int64_t>(j.circumferential_elements));
+    write_attr(g, "flat_joint_effective_modulus_pa", j.effective_modulus_pa);
+    write_attr(g, "flat_joint_stiffness_ratio", j.stiffness_ratio);
+    write_attr(g, "flat_joint_tensile_strength_pa", j.tensile_strength_pa);
+    write_attr(g, "flat_joint_tensile_sdev_fraction", j.tensile_sdev_fraction);
+    write_attr(g, "flat_joint_cohesion_pa", j.cohesion_pa);
+    write_attr(g, "flat_joint_cohesion_sdev_fraction", j.cohesion_sdev_fraction);
+    write_attr(g, "flat_joint_friction_angle_rad", j.friction_angle_rad);
+    write_attr(g, "flat_joint_friction", j.friction);
+    write_attr(g, "flat_joint_bonded_fraction", j.bonded_fraction);
+    write_attr(g, "flat_joint_gapped_fraction", j.gapped_fraction);
+    write_attr(g, "flat_joint_slit_fraction", j.slit_fraction);
+    write_attr(g, "flat_joint_gap_ratio", j.gap_ratio);
+    write_attr(g, "flat_joint_damaged_element_fraction", j.damaged_element_fraction);
+  }
   write_attr(g, "wall_modulus_pa", m.wall.modulus_pa);
   write_attr(g, "wall_friction", m.wall.friction);
   write_attr(g, "local_damping", m.local_damping);

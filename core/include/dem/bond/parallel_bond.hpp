@@ -3,14 +3,38 @@
 /// Linear parallel bond (Potyondy & Cundall 2004, eqs. 4-12; REFERENCE.md "Bonded-particle model").
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
 
+#include "dem/bond/bond_common.hpp"
 #include "dem/contact/pair_geometry.hpp"
-#include "dem/material.hpp"
+#include "dem/random.hpp"
 #include "dem/units.hpp"
 
-namespace dem::bond {
+namespace dem {
 
-enum class BondStatus : std::uint8_t { Intact = 0, BrokenTension = 1, BrokenShear = 2 };
+/// Parallel bond of radius Rb = radius_multiplier * min(Ri, Rj); normal stiffness per area
+/// kn_bar = E_bar / (Ri + Rj), ks_bar = kn_bar / stiffness_ratio. Strength: tensile sigma_c and
+/// cohesion c with friction angle phi (shear strength tau_c = c - sigma_n tan(phi), tension positive).
+/// Per-bond strengths are drawn from normal distributions truncated at > 0 (sdev as a fraction of the mean).
+struct ParallelBondParams {
+  double radius_multiplier = 1.0;       ///< lambda_bar                            [-]
+  double effective_modulus_pa = 30e9;   ///< E_bar                                 [Pa]
+  double stiffness_ratio = 2.0;         ///< kn_bar / ks_bar                       [-]
+  double moment_factor = 1.0;           ///< beta_bar in [0, 1]                    [-]
+  double tensile_strength_pa = 20e6;    ///< mean sigma_c                          [Pa]
+  double tensile_sdev_fraction = 0.0;   ///< sdev / mean of sigma_c (Potyondy & Cundall 2004 sweeps 0..1)
+  double cohesion_pa = 17e6;            ///< mean c (default c/sigma_c = 0.85, see README) [Pa]
+  double cohesion_sdev_fraction = 0.0;  ///< sdev / mean of c
+  double friction_angle_rad = 0.0;      ///< phi_bar                               [rad]
+  [[nodiscard]] std::vector<std::string> validate() const;
+};
+
+}  // namespace dem
+
+namespace dem::bond {
 
 /// Cross-section of a bond of radius Rb: A = pi Rb^2, I = pi Rb^4 / 4, J = pi Rb^4 / 2.
 struct BondSection {
@@ -111,5 +135,74 @@ inline Vec3 bond_force_on_i(const BondState& b, const contact::PairGeometry& g) 
 inline Vec3 bond_moment_on_i(const BondState& b, const contact::PairGeometry& g) {
   return g.normal * b.twist_moment_nm + b.bend_moment_nm;
 }
+
+/// The parallel bond in the bond-model registry (bond/registry.hpp): per-bond constants, strengths and
+/// state as parallel arrays indexed like the common table (Bonds::ends). A parallel bond acts beside
+/// the linear contact of the same pair (Potyondy & Cundall 2004: the bond is a second spring set).
+struct ParallelBondModel {
+  using Params = ParallelBondParams;
+  static constexpr std::string_view kName = "parallel";
+  static constexpr bool kWithLinearContact = true;
+  static constexpr std::string_view kRandomStream = "bond-strengths";
+
+  Params params;
+  double tan_friction_angle = 0.0;
+  std::vector<BondConstants> constants;  ///< stiffness and section, fixed at installation
+  std::vector<BondStrength> strength;
+  std::vector<BondState> state;
+
+  void reset(const Params& p) {
+    params = p;
+    tan_friction_angle = std::tan(p.friction_angle_rad);
+    constants.clear();
+    strength.clear();
+    state.clear();
+  }
+
+  /// Installs one bond at `site`; strengths drawn tensile first, then cohesion (the draw order keeps
+  /// every seed's bonds as they were). Always installs; returns Intact.
+  std::optional<BondStatus> install(const BondSite& site, Rng& rng) {
+    const double sc = truncated_normal(rng, params.tensile_strength_pa, params.tensile_sdev_fraction);
+    const double c = truncated_normal(rng, params.cohesion_pa, params.cohesion_sdev_fraction);
+    strength.push_back({sc, c});
+    constants.push_back(bond_constants(params, site.ri_m, site.rj_m, site.contact_kn_n_per_m));
+    state.emplace_back();
+    return BondStatus::Intact;
+  }
+
+  /// Linear-contact normal stiffness to use while the bonded pair overlaps.
+  [[nodiscard]] double contact_kn(std::size_t b) const { return constants[b].contact_kn; }
+
+  /// One step of bond b (engaged): adds its force and moment on end i to f and mom, or, when it
+  /// breaks, records the break and disengages it.
+  void update(std::size_t b, const contact::PairGeometry& g, const StepSite& at, BondTable& table, Vec3& f,
+              Vec3& mom, std::vector<BreakEvent>& broken) {
+    BondState& st = state[b];
+    const BondStatus status = update_bond(params.moment_factor, constants[b], table.rest_distance_m[b], strength[b], g,
+                                          st, tan_friction_angle);
+    if (status != BondStatus::Intact) {
+      table.status[b] = status;
+      table.engaged[b] = 0;
+      broken.push_back({at.time_s, at.contact_point_m, static_cast<std::uint32_t>(b), status, 0});
+    } else {
+      f += bond_force_on_i(st, g);
+      mom += bond_moment_on_i(st, g);
+    }
+  }
+
+  /// Stiffness of an engaged bond for the critical time step, added to each end.
+  [[nodiscard]] LinkStiffness stiffness(std::size_t b, double r_end) const {
+    const auto& c = constants[b];
+    return {c.kn_area + c.ks_area, c.kn_inertia + c.ks_polar + c.ks_area * r_end * r_end};
+  }
+
+  /// Elastic energy of an engaged bond (normal + shear springs, twist + bend).
+  [[nodiscard]] double strain_energy(std::size_t b) const {
+    const auto& c = constants[b];
+    const auto& st = state[b];
+    return 0.5 * st.normal_force_n * st.normal_force_n / c.kn_area + 0.5 * norm2(st.shear_force_n) / c.ks_area +
+           0.5 * st.twist_moment_nm * st.twist_moment_nm / c.ks_polar + 0.5 * norm2(st.bend_moment_nm) / c.kn_inertia;
+  }
+};
 
 }  // namespace dem::bond
