@@ -321,6 +321,7 @@ int run_simulate(const SimulateFlags& f) {
   }
   if (f.has("--strain-rate-per-s")) cfg.test.strain_rate_per_s = positive_flag(f.strain_rate, "--strain-rate-per-s");
   if (f.threads < 0) throw dem::InputError("--threads: must be >= 0");
+  if (!f.bond_model.model.empty()) f.bond_model.apply(cfg.material);  // the model first: sigma_pb goes to it
   cfg.material = dem::with_bond_strength(cfg.material, *cfg.pb_strength_pa);
   if (cfg.cohesion_ratio) cfg.material.bond.cohesion_pa = *cfg.cohesion_ratio * *cfg.pb_strength_pa;
   // An absolute cohesion is kept as given (with_bond_strength would rescale it by sigma_pb / default sigma_c).

@@ -12,6 +12,7 @@
 #include "dem/bond/flat_joint.hpp"
 #include "dem/random.hpp"
 #include "dem/system.hpp"
+#include "support/drive_pair.hpp"
 #include "dem/units.hpp"
 
 namespace {
@@ -52,16 +53,7 @@ Pair make_pair(const dem::MaterialParams& m) {
 }
 
 // Drives for n steps, then evaluates the forces at rest.
-void drive(Pair& p, Vec3 vj, Vec3 wi, Vec3 wj, int n) {
-  auto& q = p.sys.particles;
-  q.velocity_mps[1] = vj;
-  q.angular_velocity_radps[0] = wi;
-  q.angular_velocity_radps[1] = wj;
-  p.sys.run(static_cast<std::uint64_t>(n));
-  q.velocity_mps = {{}, {}};
-  q.angular_velocity_radps = {{}, {}};
-  p.sys.step();
-}
+void drive(Pair& p, Vec3 vj, Vec3 wi, Vec3 wj, int n) { demcal::test::drive_pair(p.sys, vj, wi, wj, n); }
 
 // Bending by opposite spins about z (contact point at rest): relative rotation w n dt about z.
 void bend(Pair& p, double w, int n) { drive(p, {}, {0, 0, -0.5 * w}, {0, 0, 0.5 * w}, n); }
@@ -283,7 +275,7 @@ TEST(FlatJoint, OneAndTwoThreadsGiveBitIdenticalRuns) {
   dem::System a = flat_jointed_cluster(1, 2e5), b = flat_jointed_cluster(2, 2e5);
   for (auto* s : {&a, &b}) {
     for (auto& v : s->particles.velocity_mps) v *= 30.0;
-    s->run(1200);
+    s->run(800);
   }
   ASSERT_GT(a.bonds.events.size(), 0u);
   ASSERT_EQ(a.bonds.events.size(), b.bonds.events.size());

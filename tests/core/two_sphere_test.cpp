@@ -9,6 +9,7 @@
 #include "dem/bond/parallel_bond.hpp"
 #include "dem/contact/linear_contact.hpp"
 #include "dem/system.hpp"
+#include "support/drive_pair.hpp"
 
 namespace {
 
@@ -43,16 +44,7 @@ Pair make_pair(dem::MaterialParams m = {}) {
 }
 
 // Moves with the given velocities for n steps, then evaluates the forces at rest.
-void drive(Pair& p, Vec3 vj, Vec3 wi, Vec3 wj, int n) {
-  auto& q = p.sys.particles;
-  q.velocity_mps[1] = vj;
-  q.angular_velocity_radps[0] = wi;
-  q.angular_velocity_radps[1] = wj;
-  p.sys.run(static_cast<std::uint64_t>(n));
-  q.velocity_mps = {{}, {}};
-  q.angular_velocity_radps = {{}, {}};
-  p.sys.step();
-}
+void drive(Pair& p, Vec3 vj, Vec3 wi, Vec3 wj, int n) { demcal::test::drive_pair(p.sys, vj, wi, wj, n); }
 
 TEST(TwoSphere, NormalTensionEqualsKnBarTimesAreaTimesStretch) {
   Pair p = make_pair();
