@@ -9,6 +9,7 @@
 #include "dem/bond/parallel_bond.hpp"
 #include "dem/contact/linear_contact.hpp"
 #include "dem/system.hpp"
+#include "support/drive_pair.hpp"
 
 namespace {
 
@@ -43,16 +44,7 @@ Pair make_pair(dem::MaterialParams m = {}) {
 }
 
 // Moves with the given velocities for n steps, then evaluates the forces at rest.
-void drive(Pair& p, Vec3 vj, Vec3 wi, Vec3 wj, int n) {
-  auto& q = p.sys.particles;
-  q.velocity_mps[1] = vj;
-  q.angular_velocity_radps[0] = wi;
-  q.angular_velocity_radps[1] = wj;
-  p.sys.run(static_cast<std::uint64_t>(n));
-  q.velocity_mps = {{}, {}};
-  q.angular_velocity_radps = {{}, {}};
-  p.sys.step();
-}
+void drive(Pair& p, Vec3 vj, Vec3 wi, Vec3 wj, int n) { demcal::test::drive_pair(p.sys, vj, wi, wj, n); }
 
 TEST(TwoSphere, NormalTensionEqualsKnBarTimesAreaTimesStretch) {
   Pair p = make_pair();
@@ -146,7 +138,7 @@ TEST(TwoSphere, TensileBreakAtSigmaCTimesArea) {
   const double f_strength = m.bond.tensile_strength_pa * p.area;
   EXPECT_GE(f_break, f_strength * (1 - 1e-9));
   EXPECT_LT(f_break - p.kn_bar * p.area * v * p.sys.dt_s, f_strength);
-  EXPECT_EQ(p.sys.bonds.state[0].normal_force_n, 0.0);  // a broken bond carries nothing
+  EXPECT_EQ(p.sys.bonds.as<dem::bond::ParallelBondModel>().state[0].normal_force_n, 0.0);  // a broken bond carries nothing
 }
 
 TEST(TwoSphere, BendingBreakScalesWithMomentFactorBeta) {
@@ -178,7 +170,7 @@ TEST(TwoSphere, ShearBreakAtMohrCoulombLimit) {
   const double dn = 2e6 / p.kn_bar;
   const int n = 100;
   drive(p, {-dn / (n * p.sys.dt_s), 0, 0}, {}, {}, n);
-  const double sigma_n = p.sys.bonds.state[0].normal_force_n / p.area;
+  const double sigma_n = p.sys.bonds.as<dem::bond::ParallelBondModel>().state[0].normal_force_n / p.area;
   ASSERT_NEAR(sigma_n, -2e6, 1e-6 * 2e6);
   const double v = 1e-3;
   p.sys.particles.velocity_mps[1] = {0, v, 0};

@@ -4,7 +4,10 @@
 /// uniform and normal transforms so results do not depend on the standard library's distributions.
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <string_view>
+
+#include "dem/error.hpp"
 
 namespace dem {
 
@@ -54,5 +57,20 @@ class Rng {
   static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4]{};
 };
+
+/// mean * (1 + sdev_fraction N(0,1)), redrawn until > 0: the bond strength draw of Potyondy &
+/// Cundall 2004 (normal distribution truncated at zero). For mean > 0 and sdev <= 10 (the validated
+/// range) a positive draw comes within a few tries; 1,000 rejections mean the parameters admit none.
+inline double truncated_normal(Rng& rng, double mean, double sdev_fraction, const char* what = "strength") {
+  if (sdev_fraction <= 0.0) return mean;
+  for (int k = 0; k < 1000; ++k) {
+    const double v = mean * (1.0 + sdev_fraction * rng.normal());
+    if (v > 0.0) return v;
+  }
+  std::ostringstream s;
+  s << "bond " << what << ": mean " << mean << " Pa with sdev fraction " << sdev_fraction
+    << " gave no positive strength in 1000 draws (the mean must be > 0)";
+  throw InputError(s.str());
+}
 
 }  // namespace dem
