@@ -26,6 +26,11 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PNG REQUIRED)
+# The MPI executor (calib/src/mpi_executor.cpp, docs/cluster.md). Without it `--executor mpi` says so.
+option(DEMCAL_MPI "Build the MPI executor (Open MPI, C API)" ON)
+if(DEMCAL_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
 
 add_library(demcal_warnings INTERFACE)
 target_compile_options(demcal_warnings INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic)

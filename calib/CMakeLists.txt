@@ -5,6 +5,7 @@
 add_library(demcal_calib
   src/task.cpp
   src/executor.cpp
+  src/mpi_executor.cpp
   src/search.cpp
   src/nlopt_driver.cpp
   src/calibrate.cpp
@@ -25,3 +26,7 @@ target_link_libraries(demcal_calib
   PUBLIC dem::core dem::io dem::estimator
   PRIVATE dem::plot NLopt::nlopt Eigen3::Eigen nlohmann_json::nlohmann_json demcal_warnings)
 target_compile_definitions(demcal_calib PRIVATE DEMCAL_GIT_REV="${DEMCAL_GIT_REV}")
+if(DEMCAL_MPI)
+  target_link_libraries(demcal_calib PRIVATE MPI::MPI_C)
+  target_compile_definitions(demcal_calib PRIVATE DEMCAL_HAVE_MPI)
+endif()

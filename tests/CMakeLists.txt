@@ -49,3 +49,18 @@ if(DEMCAL_BUILD_BENCHMARKS)
   add_executable(bench_step bench/step_bench.cpp)
   target_link_libraries(bench_step PRIVATE dem::core benchmark::benchmark demcal_warnings)
 endif()
+
+# The MPI executor (docs/cluster.md): the library test runs under mpirun with 1, 2 and 3 ranks
+# (oversubscribed, loopback only); the CLI test starts mpirun itself. scripts/ci_mpi.sh runs both.
+if(DEMCAL_MPI)
+  add_executable(calib_mpi_executor_test calib/mpi_executor_test.cpp)
+  target_link_libraries(calib_mpi_executor_test PRIVATE dem::calib GTest::gtest demcal_warnings)
+  foreach(n 1 2 3)
+    add_test(NAME MpiExecutor.ranks${n}
+             COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root --mca btl self,vader,tcp
+                     --mca btl_tcp_if_include lo ${MPIEXEC_NUMPROC_FLAG} ${n} $<TARGET_FILE:calib_mpi_executor_test>)
+    set_tests_properties(MpiExecutor.ranks${n} PROPERTIES TIMEOUT 300 PROCESSORS ${n})
+  endforeach()
+  dem_test(calib/mpi_cli dem::calib nlohmann_json::nlohmann_json)
+  target_compile_definitions(calib_mpi_cli_test PRIVATE DEMCAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

@@ -14,6 +14,7 @@
 #include "dem/error.hpp"
 #include "dem/units.hpp"
 #include "estimator/params_io.hpp"
+#include "executor_args.hpp"
 
 namespace demcal::cli {
 
@@ -32,6 +33,7 @@ struct CalibArgs {
   double standin_delay_s = 0.0;
   double sdev_fraction = 0.0;     ///< bond strength sdev / mean (seed 001), tensile and cohesion
   std::uint64_t first_seed = 1;   ///< packing (and bond-draw) seeds first_seed .. first_seed + seeds - 1
+  ExecutorArgs executor;
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--seeds", seeds, "random packings per evaluation (seed 000: 5)")->check(CLI::Range(1, 1000));
@@ -55,6 +57,7 @@ struct CalibArgs {
     cmd->add_option("--first-seed", first_seed, "first packing seed: seeds N .. N + K - 1 (default 1)");
     cmd->add_option("--standin-delay-s", standin_delay_s, "seconds per stand-in run (to demonstrate interruption)")
         ->check(CLI::Range(0.0, 60.0));
+    executor.add_to(cmd);
   }
 
   /// Options with everything but the mix, target, start and history set. InputError on bad values.
@@ -88,6 +91,9 @@ struct CalibArgs {
   [[nodiscard]] int workers() const {
     return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   }
+
+  /// The command's executor (--executor; on an MPI worker rank this never returns).
+  [[nodiscard]] std::unique_ptr<calib::Executor> make_executor() const { return executor.make(workers()); }
 };
 
 /// "[label] evaluation 2: sigma_pb 32.400 MPa -> 40.800 MPa (+0.49 %, target ...), 5/5 runs ok, ..."

@@ -62,7 +62,7 @@ std::string evaluation_line(const std::string& label, const calib::CalibrationPr
 
 namespace {
 
-int run_calibrate(const CalibrateArgs& a) {
+int run_calibrate(const CalibrateArgs& a, calib::Executor& executor) {
   const dem::MixTable table = dem::load_mix_table(a.csv.empty() ? dem::bundled_mix_table() : std::filesystem::path(a.csv));
   const dem::Mix& mix = table.find(a.mix);
   calib::CalibrationOptions o = a.common.options();
@@ -114,7 +114,6 @@ int run_calibrate(const CalibrateArgs& a) {
             << o.spec.seeds << " packings per evaluation, " << calib::to_string(o.method) << "; history "
             << o.history.string() << std::endl;
 
-  calib::LocalExecutor executor(a.common.workers());
   const calib::CalibrationResult r = calib::calibrate(o, executor);
 
   if (a.json) {
@@ -186,7 +185,8 @@ void add_calibrate_command(CLI::App& app, CommandContext& ctx) {
   a->common.add_to(cmd);
   cmd->callback([a, target, &ctx] {
     a->target_given = target->count() > 0;
-    ctx.exit_code = run_calibrate(*a);
+    const auto executor = a->common.make_executor();
+    ctx.exit_code = run_calibrate(*a, *executor);
   });
 }
 

@@ -13,6 +13,7 @@
 #include "../output.hpp"
 #include "calib/executor.hpp"
 #include "calib/properties.hpp"
+#include "executor_args.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/mix.hpp"
@@ -35,6 +36,7 @@ struct PropertyArgs {
   std::size_t seeds = 3, max_evals = 12;
   std::uint64_t first_seed = 1;
   int threads = 0;
+  ExecutorArgs executor;
   std::string cache_dir;
   bool json = false;
   std::string command_line;
@@ -69,7 +71,7 @@ double positive(double v, const char* flag) {
 constexpr calib::MacroProperty kAll[] = {calib::MacroProperty::YoungModulus, calib::MacroProperty::PoissonRatio,
                                          calib::MacroProperty::CompressiveStrength, calib::MacroProperty::TensileStrength};
 
-int run(const PropertyArgs& a, CLI::App* cmd) {
+int run(const PropertyArgs& a, CLI::App* cmd, calib::Executor& executor) {
   const dem::MixTable table = dem::load_mix_table(a.csv.empty() ? dem::bundled_mix_table() : std::filesystem::path(a.csv));
   const dem::Mix& mix = table.find(a.mix);
   auto given = [&](const char* flag) { return cmd->get_option(flag)->count() > 0; };
@@ -145,7 +147,6 @@ int run(const PropertyArgs& a, CLI::App* cmd) {
     std::cerr << ", " << e.ok_runs << "/" << e.runs << " runs ok, " << fixed(e.wall_seconds, 1) << " s"
               << (e.within_tolerance ? "  within tolerance" : "") << std::endl;
   };
-  calib::LocalExecutor executor(a.threads > 0 ? a.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
   const calib::PropertyCalibrationResult r = calib::calibrate_properties(o, executor);
   if (!a.h5.empty()) calib::write_properties_h5(a.h5, r, a.command_line);
 
@@ -259,6 +260,7 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--threads", a->threads, "runs at once (default: all cores; one thread each)")->check(CLI::Range(0, 1024));
   cmd->add_option("--h5", a->h5, "write the record (demcal/properties/1) to this HDF5 file");
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
+  a->executor.add_to(cmd);
   cmd->callback([a, cmd, &ctx] {
     a->command_line = "demcal calibrate-properties";
     for (const CLI::Option* opt : cmd->get_options()) {
@@ -266,7 +268,9 @@ void add_calibrate_properties_command(CLI::App& app, CommandContext& ctx) {
       a->command_line += " " + opt->get_name();
       for (const auto& v : opt->results()) a->command_line += " \"" + v + "\"";
     }
-    ctx.exit_code = run(*a, cmd);
+    const auto executor =
+        a->executor.make(a->threads > 0 ? a->threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+    ctx.exit_code = run(*a, cmd, *executor);
   });
 }
 

@@ -22,7 +22,7 @@ struct ConvergenceArgs {
 
 std::string pct(double fraction) { return std::isfinite(fraction) ? fixed(100.0 * fraction, 1) : std::string("-"); }
 
-int run_convergence_command(const ConvergenceArgs& a, const std::string& command_line) {
+int run_convergence_command(const ConvergenceArgs& a, const std::string& command_line, calib::Executor& executor) {
   calib::study::ConvergenceOptions o;
   o.base = a.common.base();
   std::size_t start = 0;
@@ -54,7 +54,6 @@ int run_convergence_command(const ConvergenceArgs& a, const std::string& command
     std::cerr << "convergence " << o.base.mix.name << ": " << o.levels.size() << " resolutions x " << o.base.seeds
               << " seeds, " << a.common.worker_count() << " workers" << std::endl;
 
-  calib::LocalExecutor executor(a.common.worker_count());
   const auto r = calib::study::run_convergence(o, executor, a.common.progress("convergence"));
   calib::study::write_convergence(r, files, command_line);
 
@@ -118,7 +117,10 @@ void add_convergence_command(CLI::App& app, CommandContext& ctx) {
                   "comma-separated particle counts or coarse|normal|fine, increasing (default 500,1000,2000,4000,8000)");
   cmd->add_option("--tol", a->tol, "relative change of strength and modulus counted as converged (default 0.05)");
   a->common.add_to(cmd, false);
-  cmd->callback([a, cmd, &ctx] { ctx.exit_code = run_convergence_command(*a, command_line_of(cmd)); });
+  cmd->callback([a, cmd, &ctx] {
+    const auto executor = a->common.make_executor();
+    ctx.exit_code = run_convergence_command(*a, command_line_of(cmd), *executor);
+  });
 }
 
 }  // namespace demcal::cli

@@ -33,7 +33,7 @@ json phase_json(const calib::PhaseStats& s) {
           {"evaluations_max", s.max_evaluations}, {"ucs_runs", s.ucs_runs}, {"wall_seconds", s.wall_seconds}, {"cpu_seconds", s.cpu_seconds}, {"replayed", s.replayed}};
 }
 
-int run_savings(const SavingsArgs& a) {
+int run_savings(const SavingsArgs& a, calib::Executor& executor) {
   const dem::MixTable table = dem::load_mix_table(a.csv.empty() ? dem::bundled_mix_table() : std::filesystem::path(a.csv));
   calib::CampaignOptions o;
   if (a.mixes.empty()) {
@@ -66,7 +66,6 @@ int run_savings(const SavingsArgs& a) {
     std::lock_guard lock(err_mutex);
     std::cerr << line << std::endl;
   };
-  calib::LocalExecutor executor(a.common.workers());
   const calib::SavingsReport rep = calib::run_savings(o, executor);
   const auto files = calib::write_savings_report(rep, o.out_dir);
 
@@ -133,7 +132,10 @@ void add_savings_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
   cmd->add_flag("--restart", a->restart, "discard histories in --out recorded with other inputs");
   a->common.add_to(cmd);
-  cmd->callback([a, &ctx] { ctx.exit_code = run_savings(*a); });
+  cmd->callback([a, &ctx] {
+    const auto executor = a->common.make_executor();
+    ctx.exit_code = run_savings(*a, *executor);
+  });
 }
 
 }  // namespace demcal::cli

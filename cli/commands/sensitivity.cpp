@@ -42,7 +42,7 @@ std::vector<std::string> split_names(const std::string& text) {
 
 std::string pct(double fraction) { return std::isfinite(fraction) ? fixed(100.0 * fraction, 1) : std::string("-"); }
 
-int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const std::string& command_line) {
+int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const std::string& command_line, calib::Executor& executor) {
   calib::study::SensitivityOptions o;
   o.base = a.common.base();
   if (params_given) o.parameters = split_names(a.params);
@@ -67,7 +67,6 @@ int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const s
               << " parameters at -2C, -C, +C, +2C (C = " << a.step_percent << " % of the initial value) and the initial "
               << "point, " << o.base.seeds << " seeds each, " << a.common.worker_count() << " workers" << std::endl;
 
-  calib::LocalExecutor executor(a.common.worker_count());
   const auto r = calib::study::run_sensitivity(o, executor, a.common.progress("sensitivity"));
   calib::study::write_sensitivity(r, files, command_line);
 
@@ -139,7 +138,8 @@ void add_sensitivity_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--step-percent", a->step_percent, "C as a percentage of each initial value (default 25)");
   a->common.add_to(cmd);
   cmd->callback([a, cmd, params, &ctx] {
-    ctx.exit_code = run_sensitivity_command(*a, params->count() > 0, command_line_of(cmd));
+    const auto executor = a->common.make_executor();
+    ctx.exit_code = run_sensitivity_command(*a, params->count() > 0, command_line_of(cmd), *executor);
   });
 }
 

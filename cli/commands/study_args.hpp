@@ -23,6 +23,7 @@
 #include "dem/io/packing_io.hpp"
 #include "dem/mix.hpp"
 #include "dem/units.hpp"
+#include "executor_args.hpp"
 
 namespace demcal::cli {
 
@@ -37,6 +38,7 @@ struct StudyArgs {
   std::vector<std::string> set;  ///< NAME=VALUE base overrides
   int workers = 0;
   bool json = false, quiet = false;
+  ExecutorArgs executor;
 
   /// `with_resolution`: false for `convergence` (its levels are the resolutions).
   void add_to(CLI::App* cmd, bool with_resolution = true) {
@@ -60,6 +62,7 @@ struct StudyArgs {
     cmd->add_option("--workers,--threads", workers, "UCS runs at once (executor workers; default: all cores)");
     cmd->add_flag("--json", json, "print exactly one JSON object to stdout");
     cmd->add_flag("--quiet", quiet, "no progress lines on stderr");
+    executor.add_to(cmd);
   }
 
   /// The study base (mix, K seeds, genesis, material, loading, cache). InputError naming the flag.
@@ -137,6 +140,9 @@ struct StudyArgs {
   [[nodiscard]] int worker_count() const {
     return workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   }
+
+  /// The command's executor (--executor; on an MPI worker rank this never returns).
+  [[nodiscard]] std::unique_ptr<calib::Executor> make_executor() const { return executor.make(worker_count()); }
 
   /// One stderr line per finished run unless --quiet.
   [[nodiscard]] calib::study::RunProgress progress(const std::string& command) const {

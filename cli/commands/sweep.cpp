@@ -37,7 +37,7 @@ std::vector<double> parse_values(const std::string& text) {
   return v;
 }
 
-int run_sweep_command(const SweepArgs& a, const std::string& command_line) {
+int run_sweep_command(const SweepArgs& a, const std::string& command_line, calib::Executor& executor) {
   calib::study::SweepOptions o;
   o.base = a.common.base();
   try {
@@ -64,7 +64,6 @@ int run_sweep_command(const SweepArgs& a, const std::string& command_line) {
               << o.base.seeds << " seeds = " << o.values.size() * o.base.seeds << " UCS runs, "
               << a.common.worker_count() << " workers; packings in " << o.base.cache_dir.string() << std::endl;
 
-  calib::LocalExecutor executor(a.common.worker_count());
   const auto r = calib::study::run_sweep(o, executor, a.common.progress("sweep"));
   calib::study::write_sweep(r, files, command_line);
 
@@ -109,7 +108,10 @@ void add_sweep_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--param", a->param, "micro-parameter: " + calib::study::parameter_names())->required();
   cmd->add_option("--values", a->values, "comma-separated values in the parameter's unit, e.g. 0,1,10,20")->required();
   a->common.add_to(cmd);
-  cmd->callback([a, cmd, &ctx] { ctx.exit_code = run_sweep_command(*a, command_line_of(cmd)); });
+  cmd->callback([a, cmd, &ctx] {
+    const auto executor = a->common.make_executor();
+    ctx.exit_code = run_sweep_command(*a, command_line_of(cmd), *executor);
+  });
 }
 
 }  // namespace demcal::cli

@@ -256,8 +256,12 @@ AtomicPath::AtomicPath(std::filesystem::path target) : target_(std::move(target)
     throw InputError(target_.string() + ": output folder '" + dir.string() + "' does not exist");
   if (std::filesystem::is_directory(target_, ec))
     throw InputError(target_.string() + ": output path is a folder");
-  tmp_ = dir / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                std::to_string(counter++));
+  // Host, process and counter: unique even when ranks on several hosts of a shared filesystem
+  // write the same file (the last rename wins; each writer's file is complete).
+  char host[64] = {};
+  if (::gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
+  tmp_ = dir / ("." + target_.filename().string() + ".tmp-" + std::string(host) + "-" + std::to_string(::getpid()) +
+                "-" + std::to_string(counter++));
   {
     std::ofstream probe(tmp_);
     if (!probe) throw InputError(target_.string() + ": output folder '" + dir.string() + "' is not writable");
