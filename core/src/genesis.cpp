@@ -25,6 +25,13 @@ constexpr double kGenesisDensity = 2650.0;  // kg/m3; the packing geometry does 
 constexpr int kGrowSteps = 4000;            // radius expansion (Potyondy & Cundall 2004, step 1)
 constexpr std::uint64_t kMaxRelaxSteps = 40000;
 constexpr std::uint64_t kCheckEvery = 250;
+// Placement tries per particle. A large particle placed late among thousands of small ones finds a
+// free spot in only a few tries in a thousand (a 50 mm cube of 10,000 Gravel A particles: about
+// 3 per 1000), so the former limit of 200 left about one large particle in two overlapping its
+// neighbours by up to two thirds of their radii; those pairs blew the radius expansion up within
+// 100 steps ("runaway kinetic energy"). The first 200 tries are as before (a packing that never
+// needed more is unchanged), then the search goes on in the same random stream.
+constexpr int kPlacementTries = 1000000;
 
 struct Vessel {
   std::vector<std::size_t> wall_ids;
@@ -482,10 +489,11 @@ std::vector<std::string> SpecimenGeometry::validate() const {
   return e;
 }
 
+// v4: placement keeps trying past 200 tries (packings that needed more differ from v3 ones).
 std::string packing_key(const std::vector<SieveFraction>& fractions, const GenesisOptions& o) {
   std::ostringstream s;
   s.precision(17);
-  s << "v3|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
+  s << "v4|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
     << to_string(o.resolution) << '|' << o.target_particles.value_or(-1.0) << '|' << o.cutoff_m.value_or(-1.0) << '|'
     << o.max_size_ratio << '|' << o.target_porosity << '|' << o.isotropic_stress_pa << '|' << o.isotropic_tolerance
     << '|' << o.equilibrium_ratio << '|' << o.min_coordination << '|' << o.bond_gap_ratio << '|'
@@ -581,7 +589,8 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   for (std::size_t i = 0; i < count; ++i) {
     const double r = radius[i];
     Vec3 x;
-    for (int attempt = 0; attempt < 200; ++attempt) {
+    bool placed = false;
+    for (int attempt = 0; attempt < kPlacementTries && !placed; ++attempt) {
       if (g.shape == Shape::Cube) {
         x = {rng.uniform(r, g.width_m - r), rng.uniform(r, g.width_m - r), rng.uniform(r, g.height_m - r)};
       } else if (g.shape == Shape::Cylinder) {
@@ -603,8 +612,12 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
           }
         } while (in_void);
       }
-      if (!overlaps(x, 0.5 * r)) break;
+      placed = !overlaps(x, 0.5 * r);
     }
+    if (!placed)
+      throw RunError("genesis: no free place for particle " + std::to_string(i + 1) + " of " + std::to_string(count) +
+                     " (diameter " + std::to_string(2e3 * r) + " mm) after " + std::to_string(kPlacementTries) +
+                     " tries at half size; likely cause: a specimen too small for the grading at this particle count");
     s.particles.add(x, r, kGenesisDensity);
     grid[cell_of(x)].push_back(static_cast<std::uint32_t>(i));
   }

@@ -81,6 +81,27 @@ TEST(Genesis, SmallCubeReachesTheIsotropicStressAndTheBulkDensity) {
   EXPECT_NE(p.key, dem::packing_key(mix.fractions, o));
 }
 
+// Before the fix this packing stopped at step 105 of the radius expansion ("runaway kinetic energy"):
+// a 30 mm cube of 2,000 Gravel A particles (size ratio 8) holds a few large particles drawn late,
+// which found no free place in 200 tries and were put down overlapping their neighbours. The same
+// failure as the 50 mm, 10,000-particle cube (seed 1) and the fine level, at a size a test can run.
+TEST(Genesis, LargeParticlesDrawnLateFindAFreePlaceAndTheExpansionStaysCalm) {
+  dem::GenesisOptions o;
+  o.geometry.width_m = o.geometry.height_m = 0.03;
+  o.target_particles = 2000;
+  o.seed = 8;
+  o.threads = 1;
+  const auto table = dem::load_mix_table(dem::bundled_mix_table());
+  const dem::Packing p = dem::generate_packing(table.find("Gravel A").fractions, o);
+  double rmin = 1.0, rmax = 0.0;
+  for (double r : p.radius_m) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
+  EXPECT_GT(rmax / rmin, 6.0) << "the wide size range that made placement hard";
+  EXPECT_GE(p.radius_m.size(), 1900u);
+  EXPECT_NEAR(p.isotropic_stress_pa, o.isotropic_stress_pa, o.isotropic_tolerance * o.isotropic_stress_pa);
+  EXPECT_GT(p.porosity, 0.30);
+  EXPECT_LT(p.porosity, 0.46);
+}
+
 TEST(Genesis, CylinderParticlesStayInsideTheMantle) {
   dem::GenesisOptions o;
   o.geometry = {dem::Shape::Cylinder, 0.05, 0.1};
