@@ -18,6 +18,7 @@
 #include "dem/units.hpp"
 #include "estimator/params_io.hpp"
 #include "bond_model_args.hpp"
+#include "executor_args.hpp"
 
 namespace demcal::cli {
 
@@ -38,6 +39,7 @@ struct CalibArgs {
   std::uint64_t first_seed = 1;   ///< packing (and bond-draw) seeds first_seed .. first_seed + seeds - 1
   bool force = false;             ///< run even when the memory estimate exceeds the machine
   BondModelArgs bond_model;
+  ExecutorArgs executor;
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--seeds", seeds, "random packings per evaluation (Gyurko & Nemes 2020: 5)")->check(CLI::Range(1, 1000));
@@ -63,6 +65,7 @@ struct CalibArgs {
     bond_model.add_to(cmd);
     cmd->add_option("--standin-delay-s", standin_delay_s, "seconds per stand-in run (to demonstrate interruption)")
         ->check(CLI::Range(0.0, 60.0));
+    executor.add_to(cmd);
   }
 
   /// Options with everything but the mix, target, start and history set. InputError on bad values.
@@ -99,6 +102,9 @@ struct CalibArgs {
 
   [[nodiscard]] int workers() const { return concurrency.worker_count(); }
   [[nodiscard]] int threads_per_run() const { return concurrency.threads_per_run(); }
+
+  /// The command's executor (--executor; on an MPI worker rank this never returns).
+  [[nodiscard]] std::unique_ptr<calib::Executor> make_executor() const { return executor.make(workers(), threads_per_run()); }
 };
 
 /// "[label] evaluation 2: sigma_pb 32.400 MPa -> 40.800 MPa (+0.49 %, target ...), 5/5 runs ok, ..."

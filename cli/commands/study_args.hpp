@@ -27,6 +27,7 @@
 #include "dem/mix.hpp"
 #include "dem/resources.hpp"
 #include "dem/units.hpp"
+#include "executor_args.hpp"
 
 namespace demcal::cli {
 
@@ -42,6 +43,7 @@ struct StudyArgs {
   Concurrency concurrency;  ///< --workers (runs at once), --threads (OpenMP threads per run)
   bool json = false, quiet = false, force = false;
   BondModelArgs bond_model;
+  ExecutorArgs executor;
 
   /// `with_resolution`: false for `convergence` (its levels are the resolutions).
   void add_to(CLI::App* cmd, bool with_resolution = true) {
@@ -67,6 +69,7 @@ struct StudyArgs {
     cmd->add_flag("--json", json, "print exactly one JSON object to stdout");
     cmd->add_flag("--quiet", quiet, "no progress lines on stderr");
     cmd->add_flag("--force", force, "run even when the memory estimate exceeds this machine's free memory");
+    executor.add_to(cmd);
   }
 
   /// The study base (mix, K seeds, genesis, material, loading, cache). InputError naming the flag.
@@ -145,6 +148,9 @@ struct StudyArgs {
 
   [[nodiscard]] int worker_count() const { return concurrency.worker_count(); }
   [[nodiscard]] int threads_per_run() const { return concurrency.threads_per_run(); }
+
+  /// The command's executor (--executor; on an MPI worker rank this never returns).
+  [[nodiscard]] std::unique_ptr<calib::Executor> make_executor() const { return executor.make(worker_count(), threads_per_run()); }
 
   /// One stderr line per finished run unless --quiet.
   [[nodiscard]] calib::study::RunProgress progress(const std::string& command) const {
