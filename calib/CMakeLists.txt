@@ -2,6 +2,7 @@
 # (properties.cpp, issue 6: E_bar, kn/ks to E, nu; sigma_c, c to UCS, tensile strength): lab tasks and the executor, the search
 # (the only target that links NLopt), history files, the savings campaign and its report; the
 # virtual-laboratory studies (issue 6: sweep, one-at-a-time sensitivity, resolution convergence) in study/.
+add_subdirectory(plot)
 add_library(demcal_calib
   src/task.cpp
   src/executor.cpp
@@ -10,6 +11,7 @@ add_library(demcal_calib
   src/calibrate.cpp
   src/history.cpp
   src/savings.cpp
+  src/curve_plots.cpp
   src/properties.cpp
   src/properties_h5.cpp
   src/study/parameter.cpp

@@ -16,6 +16,7 @@ add_library(demcal_io
   src/io/uniaxial_h5.cpp
   src/io/tension_tests_h5.cpp
   src/io/bending_h5.cpp
+  src/io/xdmf.cpp
 )
 add_library(dem::io ALIAS demcal_io)
 target_include_directories(demcal_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${HDF5_INCLUDE_DIRS})
@@ -38,23 +39,9 @@ add_library(demcal_core
   src/lab/brazilian.cpp
   src/lab/direct_tension.cpp
   src/lab/measurement.cpp
+  src/lab/snapshots.cpp
   src/config.cpp
 )
 add_library(dem::core ALIAS demcal_core)
 target_include_directories(demcal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus demcal_warnings)
-
-# dem::plot — PNG charts for reports; the only target that links libpng.
-add_library(demcal_plot
-  src/plot/annotations.cpp
-  src/plot/chart.cpp
-  src/plot/font.cpp
-  src/plot/layout.cpp
-  src/plot/marks.cpp
-  src/plot/png_writer.cpp
-  src/plot/raster.cpp
-  src/plot/ticks.cpp
-)
-add_library(dem::plot ALIAS demcal_plot)
-target_include_directories(demcal_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(demcal_plot PUBLIC demcal_util PRIVATE PNG::PNG demcal_warnings)

@@ -2,7 +2,8 @@
 # Installs the Debian packages demcal needs, only those that are missing.
 set -euo pipefail
 pkgs=(build-essential cmake git libeigen3-dev libceres-dev libnlopt-cxx-dev libhdf5-dev libcli11-dev
-      libtomlplusplus-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libpng-dev)
+      libtomlplusplus-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libpng-dev
+      libcairo2-dev fonts-dejavu-core)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -43,6 +43,7 @@ dem_test(core/bending dem::io)
 dem_test(cli/simulate_cli dem::io nlohmann_json::nlohmann_json)
 dem_test(cli/lab_cli dem::io nlohmann_json::nlohmann_json)
 dem_test(cli/study_cli dem::io nlohmann_json::nlohmann_json)
+dem_test(cli/xdmf_cli dem::io nlohmann_json::nlohmann_json)
 
 if(DEMCAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -270,6 +270,7 @@ CalibrationResult calibrate(const CalibrationOptions& o, Executor& executor) {
   auto notify = [&](const EvaluationRecord& r) {
     if (o.on_evaluation) o.on_evaluation({res.history.size(), &r, o.target_pa, o.tolerance});
   };
+  std::map<double, std::vector<UcsOutcome>> runs_of;  // by bond strength, runs of this session
   const Residual residual = [&](double x) {
     const double sigma = std::exp(x);
     if (const auto it = recorded.find(sigma); it != recorded.end()) {
@@ -285,6 +286,7 @@ CalibrationResult calibrate(const CalibrationOptions& o, Executor& executor) {
                                       : TaskDone{};
     const std::vector<UcsOutcome> runs = executor.run(o.spec.tasks(sigma), on_done);
     EvaluationRecord r = make_record(sigma, o.target_pa, runs, std::chrono::duration<double>(Clock::now() - tb).count());
+    runs_of[sigma] = runs;
     history.records.push_back(r);
     recorded.emplace(sigma, history.records.size() - 1);
     if (!o.history.empty()) save_history(o.history, history);
@@ -325,6 +327,7 @@ CalibrationResult calibrate(const CalibrationOptions& o, Executor& executor) {
     res.pb_strength_pa = best->sigma_pb_pa;
     res.simulated_pa = best->mean_peak_pa;
     res.rel_error = best->rel_error;
+    if (const auto it = runs_of.find(best->sigma_pb_pa); it != runs_of.end()) res.best_runs = it->second;
   } else {
     res.pb_strength_pa = res.start_pb_strength_pa;
     res.simulated_pa = res.rel_error = std::nan("");

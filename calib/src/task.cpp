@@ -412,6 +412,21 @@ void copy_common(const Result& r, double strength_pa, UcsOutcome& out) {
   out.steps = r.steps;
 }
 
+/// Every k-th point of a curve (and the last), at most kOutcomeCurvePoints.
+template <class Curve, class X, class Y>
+void keep_curve(const Curve& curve, X x, Y y, UcsOutcome& out) {
+  const std::size_t n = curve.size();
+  const std::size_t every = n > kOutcomeCurvePoints ? (n + kOutcomeCurvePoints - 2) / (kOutcomeCurvePoints - 1) : 1;
+  for (std::size_t i = 0; i < n; i += every) {
+    out.curve_x.push_back(x(curve[i]));
+    out.curve_y.push_back(y(curve[i]));
+  }
+  if (n > 0 && (n - 1) % every != 0) {
+    out.curve_x.push_back(x(curve.back()));
+    out.curve_y.push_back(y(curve.back()));
+  }
+}
+
 void run_dem_uniaxial(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
   dem::lab::UniaxialOptions u = t.uniaxial;
   u.threads = threads;
@@ -422,6 +437,7 @@ void run_dem_uniaxial(const UcsTask& t, const dem::Packing& packing, int threads
   out.strain_at_peak = r.strain_at_peak;
   out.young_modulus_pa = r.young_modulus_pa;
   out.poisson_ratio = r.poisson_ratio;
+  keep_curve(r.curve, [](const auto& p) { return p.strain; }, [](const auto& p) { return p.stress_pa; }, out);
 }
 
 void run_dem_brazilian(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
@@ -432,6 +448,7 @@ void run_dem_brazilian(const UcsTask& t, const dem::Packing& packing, int thread
   const dem::lab::BrazilianResult r = dem::lab::run_brazilian(packing, t.density_kg_m3, t.material, o);
   copy_common(r, r.tensile_strength_pa, out);
   out.strain_at_peak = r.diameter_m > 0.0 ? r.displacement_at_peak_m / r.diameter_m : 0.0;
+  keep_curve(r.curve, [](const auto& p) { return p.displacement_m; }, [](const auto& p) { return p.stress_pa; }, out);
 }
 
 void run_dem_tension(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
@@ -443,6 +460,7 @@ void run_dem_tension(const UcsTask& t, const dem::Packing& packing, int threads,
   copy_common(r, r.tensile_strength_pa, out);
   out.strain_at_peak = r.strain_at_peak;
   out.young_modulus_pa = r.young_modulus_pa;
+  keep_curve(r.curve, [](const auto& p) { return p.displacement_m; }, [](const auto& p) { return p.stress_pa; }, out);
 }
 
 }  // namespace
@@ -644,7 +662,9 @@ std::string to_json(const UcsOutcome& o) {
                {"genesis_seconds", o.genesis_seconds},
                {"packing_genesis_seconds", o.packing_genesis_seconds},
                {"ucs_seconds", o.ucs_seconds},
-               {"wall_seconds", o.wall_seconds}});
+               {"wall_seconds", o.wall_seconds},
+               {"curve_x", o.curve_x},
+               {"curve_y", o.curve_y}});
 }
 
 UcsOutcome outcome_from_json(std::string_view text) {
@@ -670,6 +690,8 @@ UcsOutcome outcome_from_json(std::string_view text) {
     o.packing_genesis_seconds = j.at("packing_genesis_seconds");
     o.ucs_seconds = j.at("ucs_seconds");
     o.wall_seconds = j.at("wall_seconds");
+    if (j.contains("curve_x")) o.curve_x = j.at("curve_x").get<std::vector<double>>();
+    if (j.contains("curve_y")) o.curve_y = j.at("curve_y").get<std::vector<double>>();
     return o;
   } catch (const json::exception& e) {
     throw dem::InputError(std::string("outcome JSON: ") + e.what());

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "../output.hpp"
+#include "calib/curve_plots.hpp"
 #include "dem/error.hpp"
 #include "dem/io/bending_h5.hpp"
 
@@ -26,6 +27,11 @@ int run_bending_command(BendingRun run) {
                                run.material, &run.options, &r};
     dem::io::write_bending_h5(run.h5, rec);
   }
+  if (!run.plot.empty())
+    calib::write_curve_plot(run.plot,
+                            run.mix->name + ": " + (r.layout == dem::lab::BendingLayout::ThreePoint ? "three" : "four") +
+                                "-point bending (seed " + std::to_string(run.seed) + ")",
+                            calib::CurveKind::LoadDeflection, {calib::bending_curve(r, "")});
   const double total_s = r.wall_seconds + packing.wall_seconds;
   const std::string test = r.layout == dem::lab::BendingLayout::ThreePoint ? "bending3" : "bending4";
   if (run.json) {

@@ -10,6 +10,8 @@
 #include "../commands.hpp"
 #include "../output.hpp"
 #include "calib/calibrate.hpp"
+#include "calib/curve_plots.hpp"
+#include "dem/error.hpp"
 #include "calib/executor.hpp"
 #include "calib_args.hpp"
 #include "dem/io/packing_io.hpp"
@@ -27,6 +29,7 @@ struct CalibrateArgs {
   double target_mpa = 0.0;
   bool target_given = false;
   std::uint64_t cold_seed = 1;
+  std::filesystem::path plot_dir;  ///< --plot-dir: convergence.png, curves.png
   bool restart = false, json = false;
   CalibArgs common;
 };
@@ -114,8 +117,18 @@ int run_calibrate(const CalibrateArgs& a) {
             << o.spec.seeds << " packings per evaluation, " << calib::to_string(o.method) << "; history "
             << o.history.string() << std::endl;
 
+  if (!a.plot_dir.empty()) {  // before the runs: a bad folder fails now, not after an hour
+    std::error_code ec;
+    std::filesystem::create_directories(a.plot_dir, ec);
+    if (ec || !std::filesystem::is_directory(a.plot_dir))
+      throw dem::InputError("--plot-dir: cannot create folder " + a.plot_dir.string() + (ec ? ": " + ec.message() : ""));
+  }
   calib::LocalExecutor executor(a.common.workers());
   const calib::CalibrationResult r = calib::calibrate(o, executor);
+  if (!a.plot_dir.empty()) {
+    for (const auto& png : calib::write_calibration_plots(a.plot_dir, r)) std::cerr << "plot: " << png.string() << '\n';
+    if (r.best_runs.empty()) std::cerr << "plot: no curves.png (the best evaluation was replayed from the history)\n";
+  }
 
   if (a.json) {
     json evals = json::array();
@@ -182,6 +195,8 @@ void add_calibrate_command(CLI::App& app, CommandContext& ctx) {
   cmd->add_option("--cold-seed", a->cold_seed, "which random pick for --start cold (default 1)");
   cmd->add_option("--h5", a->h5, "history file (default: calibration_<mix>_<hash of the inputs>.h5)");
   cmd->add_flag("--restart", a->restart, "discard a history file recorded with other inputs");
+  cmd->add_option("--plot-dir", a->plot_dir,
+                  "write convergence.png (strength per evaluation) and curves.png (every seed at the result) here");
   cmd->add_flag("--json", a->json, "print exactly one JSON object to stdout");
   a->common.add_to(cmd);
   cmd->callback([a, target, &ctx] {

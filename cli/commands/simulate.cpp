@@ -13,6 +13,7 @@
 #include "bending.hpp"
 #include "dem/config.hpp"
 #include "dem/error.hpp"
+#include "calib/curve_plots.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/tension_tests_h5.hpp"
 #include "dem/io/uniaxial_h5.hpp"
@@ -26,6 +27,8 @@ namespace {
 
 struct SimulateFlags {
   std::string config, mix, data, resolution, shape, h5, packing_out;
+  std::string plot;   ///< --plot FILE.png: the test's curve
+  int snapshots = 0;  ///< --snapshots N: states over the test in the HDF5
   std::string test = "uniaxial";  ///< uniaxial | bending3 | bending4 | brazilian | tension
   int measure_spheres = 0;        ///< measurement spheres across the mid-section (0 = none)
   double pb_strength_mpa = NAN, sdev_fraction = NAN, strain_rate = NAN, width_mm = NAN, height_mm = NAN;
@@ -95,6 +98,7 @@ int report_brazilian(const SimulateFlags& f, const dem::SimulationConfig& cfg, c
   o.bond_seed = cfg.seed;
   o.threads = f.threads;
   o.measure_spheres = f.measure_spheres;
+  o.snapshots = static_cast<std::size_t>(f.snapshots);
   o.progress = [&](const dem::lab::LoadProgress& p) {
     progress.line("[loading] closure " + fixed(p.displacement_m * 1e3, 4) + " mm  force " + fixed(p.force_n / 1e3, 3) +
                   " kN  peak " + fixed(p.peak_force_n / 1e3, 3) + " kN  broken bonds " + std::to_string(p.broken));
@@ -105,6 +109,9 @@ int report_brazilian(const SimulateFlags& f, const dem::SimulationConfig& cfg, c
   if (!f.h5.empty())
     dem::io::write_brazilian_h5(f.h5, {mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing, &cfg.material},
                                 o, r);
+  if (!f.plot.empty())
+    calib::write_curve_plot(f.plot, mix.name + ": Brazilian test (seed " + std::to_string(cfg.seed) + ")",
+                            calib::CurveKind::Brazilian, {calib::load_curve(r.curve, "")});
   if (f.json) {
     nlohmann::json j{{"test", "brazilian"},
                      {"mix", mix.name},
@@ -173,6 +180,7 @@ int report_tension(const SimulateFlags& f, const dem::SimulationConfig& cfg, con
   o.bond_seed = cfg.seed;
   o.threads = f.threads;
   o.measure_spheres = f.measure_spheres;
+  o.snapshots = static_cast<std::size_t>(f.snapshots);
   o.progress = [&](const dem::lab::LoadProgress& p) {
     progress.line("[loading] opening " + fixed(p.displacement_m * 1e3, 4) + " mm  force " + fixed(p.force_n / 1e3, 3) +
                   " kN  peak " + fixed(p.peak_force_n / 1e3, 3) + " kN  broken bonds " + std::to_string(p.broken));
@@ -183,6 +191,9 @@ int report_tension(const SimulateFlags& f, const dem::SimulationConfig& cfg, con
   if (!f.h5.empty())
     dem::io::write_tension_h5(f.h5, {mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing, &cfg.material},
                               o, r);
+  if (!f.plot.empty())
+    calib::write_curve_plot(f.plot, mix.name + ": direct tension test (seed " + std::to_string(cfg.seed) + ")",
+                            calib::CurveKind::Tension, {calib::load_curve(r.curve, "")});
   if (f.json) {
     nlohmann::json j{{"test", "tension"},
                      {"mix", mix.name},
@@ -321,7 +332,11 @@ int run_simulate(const SimulateFlags& f) {
   // An absolute cohesion is kept as given (with_bond_strength would rescale it by sigma_pb / default sigma_c).
   if (cfg.cohesion_pa) cfg.material.bond.cohesion_pa = *cfg.cohesion_pa;
   cfg.material.require_valid();
+  if (f.snapshots < 0 || f.snapshots > 1000)
+    throw dem::InputError("--snapshots: " + std::to_string(f.snapshots) + " outside [0, 1000]");
+  if (f.snapshots > 0 && f.h5.empty()) throw dem::InputError("--snapshots: needs --h5 FILE (the states go there)");
   if (!f.h5.empty()) dem::h5::AtomicPath probe(f.h5);  // fail early on an unwritable output
+  if (!f.plot.empty()) dem::h5::AtomicPath probe(f.plot);
   if (!f.packing_out.empty()) dem::h5::AtomicPath probe(f.packing_out);
 
   Progress progress(f.quiet);
@@ -351,6 +366,8 @@ int run_simulate(const SimulateFlags& f) {
     run.options.bond_seed = cfg.seed;
     run.options.threads = f.threads;
     run.options.measure_spheres = f.measure_spheres;
+    run.options.snapshots = static_cast<std::size_t>(f.snapshots);
+    run.plot = f.plot;
     return run_bending_command(run);
   }
   if (f.test == "brazilian") return report_brazilian(f, cfg, mix, packing, progress);
@@ -358,6 +375,7 @@ int run_simulate(const SimulateFlags& f) {
   cfg.test.bond_seed = cfg.seed;
   cfg.test.threads = f.threads;
   cfg.test.measure_spheres = f.measure_spheres;
+  cfg.test.snapshots = static_cast<std::size_t>(f.snapshots);
   cfg.test.progress = [&](const dem::lab::UniaxialProgress& p) {
     progress.line("[loading] strain " + fixed(100.0 * p.strain, 4) + " %  stress " + fixed(p.stress_pa / 1e6, 2) +
                   " MPa  peak " + fixed(p.peak_stress_pa / 1e6, 2) + " MPa  broken bonds " + std::to_string(p.broken));
@@ -370,6 +388,9 @@ int run_simulate(const SimulateFlags& f) {
                                 &cfg.material, &cfg.test, &r};
     dem::io::write_uniaxial_h5(f.h5, rec);
   }
+  if (!f.plot.empty())
+    calib::write_curve_plot(f.plot, mix.name + ": uniaxial compression (seed " + std::to_string(cfg.seed) + ")",
+                            calib::CurveKind::StressStrain, {calib::uniaxial_curve(r, "")});
   const double total_s = r.wall_seconds + packing.wall_seconds;
   if (f.json) {
     nlohmann::json j{{"mix", mix.name},
@@ -464,7 +485,11 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--measure-spheres", flags->measure_spheres,
                   "measurement spheres across the mid-section: stress profile at the peak in the JSON/HDF5 (0 = none)");
   sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)");
-  sub->add_option("--h5", flags->h5, "write results to this HDF5 file");
+  sub->add_option("--h5", flags->h5, "write results to this HDF5 file (and FILE.xdmf beside it for ParaView)");
+  sub->add_option("--snapshots", flags->snapshots,
+                  "store N states over the loading in the HDF5 (/snapshots; a time series in ParaView); needs --h5");
+  sub->add_option("--plot", flags->plot,
+                  "write the test's curve as PNG: stress-strain, stress-displacement, or load-deflection (bending)");
   sub->add_option("--packing-out", flags->packing_out, "also write the packing as text (x y z r in m) for other codes");
   sub->add_flag("--json", flags->json, "print one JSON object on stdout");
   sub->add_flag("--quiet", flags->quiet, "no progress on stderr");

@@ -348,6 +348,85 @@ TEST(Plot, TornadoBarsUseBaselineColours) {
   EXPECT_EQ(at(1.8), 0xFFFFFFu);
 }
 
+TEST(Ticks, IntegerAxisTicksAreWholeNumbers) {
+  // An evaluation axis 1..2 (or 1..9): a plain nice_ticks would give 1.2, 1.4, ...
+  for (const auto& [lo, hi] : {std::pair{0.96, 2.04}, std::pair{1.0, 9.0}, std::pair{0.0, 137.0}}) {
+    const std::vector<double> t = dem::plot::integer_ticks(lo, hi, 8);
+    ASSERT_GE(t.size(), 2u) << lo << ".." << hi;
+    EXPECT_LE(t.front(), lo);
+    EXPECT_GE(t.back(), hi);
+    for (const double v : t) EXPECT_EQ(v, std::round(v)) << v;
+  }
+  EXPECT_EQ(dem::plot::integer_ticks(0.96, 2.04, 8), (std::vector<double>{0.0, 1.0, 2.0, 3.0}));
+  EXPECT_TRUE(dem::plot::integer_ticks(0.0, NAN).empty());
+  Chart c;
+  c.x = {"x", true, 1.0, 10.0};
+  c.x.integer = true;
+  EXPECT_THROW((void)dem::plot::render(c), dem::InputError);  // a log axis cannot be integer
+}
+
+TEST(Plot, TextAndDataInkTheirRegions) {
+  Chart c;
+  c.title = "stress–strain σ [MPa]";
+  c.x.label = "axial strain [%]";
+  c.y.label = "axial stress [MPa]";
+  c.series.push_back(series("", {0, 1, 2, 3}, {0, 3, 4, 1}));
+  const dem::plot::Image img = dem::plot::render(c);
+  const dem::plot::PixelRect a = dem::plot::plot_area(c);
+  auto dark = [&](int x0, int y0, int x1, int y1) {
+    int n = 0;
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) +
+                               static_cast<std::size_t>(x)) * 3;
+        if (img.rgb[i] + img.rgb[i + 1] + img.rgb[i + 2] < 3 * 128) ++n;
+      }
+    }
+    return n;
+  };
+  EXPECT_GT(dark(a.left, 0, a.right, a.top - 1), 100) << "title glyphs above the frame";
+  EXPECT_GT(dark(a.left, a.bottom + 2, a.right, img.height - 1), 100) << "x tick labels and axis title";
+  EXPECT_GT(dark(0, a.top, a.left - 2, a.bottom), 100) << "y tick labels and axis title";
+  EXPECT_GT(dark(a.left + 2, a.top + 2, a.right - 2, a.bottom - 2), 200) << "the curve";
+}
+
+TEST(Plot, TornadoSegmentsStartAtTheBaselineInTheirLegendColours) {
+  // Both ends above the baseline: the longer (high, colour 0) is drawn first, the shorter (low,
+  // colour 1) on top of it, so each shows where it ends.
+  Chart c;
+  c.x = {"change", false, -1.0, 2.0};
+  c.bars = {{"p", 0.5, 1.5}};
+  c.bar_baseline = 0.0;
+  c.bar_low_label = "parameter low";
+  c.bar_high_label = "parameter high";
+  const dem::plot::Image img = dem::plot::render(c);
+  const dem::plot::PixelRect a = dem::plot::plot_area(c);
+  const int row = (a.top + a.bottom) / 2;
+  auto at = [&](double v) {
+    const int x = static_cast<int>(std::lround(a.left + (v + 1.0) / 3.0 * (a.right - a.left)));
+    const std::size_t i = (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) +
+                           static_cast<std::size_t>(x)) * 3;
+    return (Rgb{img.rgb[i]} << 16) | (Rgb{img.rgb[i + 1]} << 8) | Rgb{img.rgb[i + 2]};
+  };
+  EXPECT_EQ(at(0.25), dem::plot::palette_colour(1));
+  EXPECT_EQ(at(1.0), dem::plot::palette_colour(0));
+  EXPECT_EQ(at(-0.5), 0xFFFFFFu);
+  // The legend: swatches of both colours outside the bar rows.
+  int low = 0, high = 0;
+  for (int y = a.top; y <= a.bottom; ++y) {
+    if (std::abs(y - row) < (a.bottom - a.top) / 3) continue;
+    for (int x = a.left; x <= a.right; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) +
+                             static_cast<std::size_t>(x)) * 3;
+      const Rgb v = (Rgb{img.rgb[i]} << 16) | (Rgb{img.rgb[i + 1]} << 8) | Rgb{img.rgb[i + 2]};
+      low += v == dem::plot::palette_colour(1);
+      high += v == dem::plot::palette_colour(0);
+    }
+  }
+  EXPECT_GT(low, 20);
+  EXPECT_GT(high, 20);
+}
+
 TEST(Plot, RenderingIsDeterministic) {
   Chart c;
   c.title = "σ–ε, µm ±5%";

@@ -159,6 +159,9 @@ struct CalibrationResult {
   double repack_seconds_saved = 0.0;     ///< genesis the cache avoided (re-packing at every run)
   std::vector<EvaluationRecord> history;
   std::filesystem::path history_path;
+  /// The runs of the best evaluation, with their curves, when it ran in this session (empty when
+  /// it was replayed from the history file, which stores no curves).
+  std::vector<UcsOutcome> best_runs;
 };
 
 /// Runs (or resumes) one calibration. InputError on invalid options, on a history recorded with

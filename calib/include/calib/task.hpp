@@ -118,6 +118,9 @@ struct UcsTask {
 
 /// What one run produced. A failure (diverged run, failed genesis, unreadable cache) is data:
 /// ok = false and a message, never an exception (STYLE §7).
+/// Most curve points an outcome carries (UcsOutcome::curve_x).
+inline constexpr std::size_t kOutcomeCurvePoints = 200;
+
 struct UcsOutcome {
   bool ok = false;
   std::string message;                 ///< why it failed; or a warning (e.g. cache not writable)
@@ -134,6 +137,10 @@ struct UcsOutcome {
   double genesis_seconds = 0.0;        ///< genesis run by this task (0 on a cache hit)
   double packing_genesis_seconds = 0.0;  ///< what generating this packing took (the saving on a hit)
   double ucs_seconds = 0.0;            ///< the compression test alone
+  /// The test's curve, thinned to at most kOutcomeCurvePoints: x = axial strain (uniaxial) or
+  /// displacement [m] (Brazilian closure, tension opening), y = the test's stress [Pa]. Empty from
+  /// the stand-in backend.
+  std::vector<double> curve_x, curve_y;
   double wall_seconds = 0.0;           ///< the whole task
 };
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "calib/study/parameter.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <sstream>
@@ -90,6 +91,22 @@ std::string parameter_names() {
   std::string s;
   for (const auto& p : kParameters) s += (s.empty() ? "" : ", ") + std::string(p.name);
   return s;
+}
+
+std::string display_name(const MicroParameter& p) {
+  std::string words(p.name);
+  for (const std::string_view suffix : {"_mpa", "_gpa", "_deg", "_percent"}) {
+    if (words.ends_with(suffix)) {
+      words.resize(words.size() - suffix.size());
+      break;
+    }
+  }
+  std::replace(words.begin(), words.end(), '_', ' ');
+  return words;
+}
+
+std::string axis_title(const MicroParameter& p) {
+  return p.unit.empty() ? display_name(p) : display_name(p) + " [" + std::string(p.unit) + "]";
 }
 
 double value_in_unit(const MicroParameter& p, const dem::MaterialParams& m) { return p.get(m) / p.unit_to_si; }

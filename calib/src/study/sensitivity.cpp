@@ -309,20 +309,28 @@ void write_sensitivity(const SensitivityResult& r, const StudyFiles& files, cons
   };
   out.write_png = [&](const std::filesystem::path& png) {
     dem::plot::Chart c;
-    c.title = r.base.mix.name + ": change of the peak stress, one at a time (-2C .. +2C, C = " +
+    c.title = r.base.mix.name + ": change of the peak stress, one at a time (from −2C to +2C, C = " +
               short_number(100.0 * r.step_fraction) + " %)";
     c.x.label = "change of the mean peak stress [%]";
     c.bar_baseline = 0.0;
+    c.bar_low_label = "parameter at its lowest value";
+    c.bar_high_label = "parameter at its highest value";
     for (const auto& e : r.ranked) {
       const MicroParameter& p = *r.parameters[e.parameter];
-      double v_lo = std::nan(""), v_hi = std::nan("");  // the run range (skipped levels left out)
+      // The lowest and highest run levels (skipped levels left out) and their changes.
+      const SensitivityPoint* lo = nullptr;
+      const SensitivityPoint* hi = nullptr;
       for (std::size_t idx : e.points) {
         if (r.points[idx].skipped) continue;
-        if (!std::isfinite(v_lo)) v_lo = r.points[idx].value;
-        v_hi = r.points[idx].value;
+        if (lo == nullptr) lo = &r.points[idx];
+        hi = &r.points[idx];
       }
-      c.bars.push_back({std::string(p.name) + " " + short_number(v_lo) + ".." + short_number(v_hi),
-                        100.0 * e.peak_low, 100.0 * e.peak_high});
+      if (lo == nullptr) continue;
+      const auto change = [](const SensitivityPoint& q) {
+        return std::isfinite(q.peak_change) ? 100.0 * q.peak_change : 0.0;
+      };
+      std::string label = axis_title(p) + ": " + short_number(lo->value) + " to " + short_number(hi->value);
+      c.bars.push_back({std::move(label), change(*lo), change(*hi)});
     }
     c.width_px = 1100;
     c.height_px = std::max(300, 120 + 50 * static_cast<int>(c.bars.size()));

@@ -18,10 +18,6 @@ namespace h5 = dem::h5;
 using dem::units::kGPa;
 using dem::units::kMPa;
 
-std::string axis_label(const MicroParameter& p) {
-  return std::string(p.name) + (p.unit.empty() ? "" : " [" + std::string(p.unit) + "]");
-}
-
 }  // namespace
 
 std::vector<std::string> SweepOptions::validate() const {
@@ -159,9 +155,9 @@ void write_sweep(const SweepResult& r, const StudyFiles& files, const std::strin
   };
   out.write_png = [&](const std::filesystem::path& png) {
     dem::plot::Chart c;
-    c.title = r.base.mix.name + ": peak stress vs " + std::string(r.parameter->name) + " (" +
-              std::to_string(r.base.seeds) + " seeds, mean +- 1 sdev)";
-    c.x.label = axis_label(*r.parameter);
+    c.title = r.base.mix.name + ": peak stress vs " + display_name(*r.parameter) + " (" +
+              std::to_string(r.base.seeds) + " seeds, mean ± 1 sdev)";
+    c.x.label = axis_title(*r.parameter);
     c.y.label = "peak stress [MPa]";
     dem::plot::Series s;
     s.label = "mean peak stress";

@@ -11,6 +11,7 @@ void write_bending_h5(const std::filesystem::path& path, const BendingRecord& re
   const lab::BendingResult& r = *rec.result;
   const lab::BendingOptions& o = *rec.options;
   h5::AtomicPath out(path);
+  XdmfLayout layout;
   {
     h5::Handle f = h5::create_file(out.tmp());
     write_provenance(f.id(), kBendingSchema, rec.command_line, rec.mix, rec.seed, rec.bulk_density_kg_m3);
@@ -80,10 +81,11 @@ void write_bending_h5(const std::filesystem::path& path, const BendingRecord& re
     h5::write_vector(cur.id(), "broken_shear", bs, "1");
 
     write_profile_group(f.id(), r.profile);  // nothing without measurement spheres
-    write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
-                           r.bond_status);
+    layout = write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m,
+                                    r.bond_ends, r.bond_status, r.states);
   }
   out.commit();
+  write_xdmf(path, layout);
 }
 
 }  // namespace dem::io

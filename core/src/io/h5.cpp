@@ -193,6 +193,19 @@ void write_matrix(hid_t loc, const std::string& name, std::span<const double> da
   write_nd(loc, name, H5T_NATIVE_DOUBLE, data.data(), 2, dims, units);
 }
 
+void write_matrix(hid_t loc, const std::string& name, std::span<const std::int64_t> data, std::size_t rows,
+                  std::size_t cols, std::string_view units) {
+  if (data.size() != rows * cols) fail(loc, name, "matrix size mismatch for");
+  const hsize_t dims[2] = {rows, cols};
+  write_nd(loc, name, H5T_NATIVE_INT64, data.data(), 2, dims, units);
+}
+
+std::vector<std::size_t> dataset_shape(hid_t loc, const std::string& name) {
+  std::vector<hsize_t> dims;
+  Handle d = open_dataset(loc, name, dims);
+  return {dims.begin(), dims.end()};
+}
+
 void write_strings(hid_t loc, const std::string& name, const std::vector<std::string>& v) {
   std::vector<const char*> ptrs;
   ptrs.reserve(v.size());

@@ -85,6 +85,7 @@ void write_profile_group(hid_t f, const lab::StressProfile& p) {
 void write_brazilian_h5(const std::filesystem::path& path, const LabRecordContext& c, const lab::BrazilianOptions& o,
                         const lab::BrazilianResult& r) {
   h5::AtomicPath out(path);
+  XdmfLayout layout;
   {
     h5::Handle f = h5::create_file(out.tmp());
     write_common(f.id(), kBrazilianSchema, c);
@@ -126,15 +127,17 @@ void write_brazilian_h5(const std::filesystem::path& path, const LabRecordContex
       h5::write_matrix(g.id(), "elastic_stress_pa", el, r.profile.spheres.size(), 3,
                        "Pa (xx, yy, xy of the Hertz disc solution averaged over the sphere)");
     }
-    write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
-                           r.bond_status);
+    layout = write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m,
+                                    r.bond_ends, r.bond_status, r.states);
   }
   out.commit();
+  write_xdmf(path, layout);
 }
 
 void write_tension_h5(const std::filesystem::path& path, const LabRecordContext& c, const lab::DirectTensionOptions& o,
                       const lab::DirectTensionResult& r) {
   h5::AtomicPath out(path);
+  XdmfLayout layout;
   {
     h5::Handle f = h5::create_file(out.tmp());
     write_common(f.id(), kTensionSchema, c);
@@ -166,10 +169,11 @@ void write_tension_h5(const std::filesystem::path& path, const LabRecordContext&
                  r.wall_seconds, r.threads, r.particle_density_kg_m3);
     write_load_curve(f.id(), r.curve, "bottom_grip_force_n", "top_grip_force_n");
     write_profile_group(f.id(), r.profile);
-    write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
-                           r.bond_status);
+    layout = write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m,
+                                    r.bond_ends, r.bond_status, r.states);
   }
   out.commit();
+  write_xdmf(path, layout);
 }
 
 }  // namespace dem::io

@@ -91,10 +91,57 @@ void write_genesis_group(hid_t f, const GenesisOptions& go, const Packing& p) {
   h5::write_attr(gen.id(), "packing_key", p.key);
 }
 
-void write_breaks_and_state(hid_t f, const std::vector<BreakEvent>& breaks, const std::vector<Vec3>& position_m,
-                            const std::vector<Vec3>& velocity_mps, const std::vector<double>& radius_m,
-                            const std::vector<std::array<std::uint32_t, 2>>& bond_ends,
-                            const std::vector<BondStatus>& bond_status) {
+namespace {
+
+/// Per particle: how many of its bonds are broken (either mode).
+std::vector<std::int64_t> broken_bonds_per_particle(std::size_t particles,
+                                                    const std::vector<std::array<std::uint32_t, 2>>& ends,
+                                                    const std::vector<BondStatus>& status) {
+  std::vector<std::int64_t> n(particles, 0);
+  for (std::size_t b = 0; b < ends.size() && b < status.size(); ++b) {
+    if (status[b] == BondStatus::Intact) continue;
+    for (const std::uint32_t p : ends[b]) {
+      if (p < particles) ++n[p];
+    }
+  }
+  return n;
+}
+
+/// Displacement from `start` (zero where the start is unknown).
+std::vector<Vec3> displacement(const std::vector<Vec3>& position, const std::vector<Vec3>& start) {
+  std::vector<Vec3> d(position.size(), Vec3{0, 0, 0});
+  if (start.size() != position.size()) return d;
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = position[i] - start[i];
+  return d;
+}
+
+std::vector<std::int64_t> status_codes(const std::vector<BondStatus>& status) {
+  std::vector<std::int64_t> codes;
+  codes.reserve(status.size());
+  for (auto s : status) codes.push_back(static_cast<std::int64_t>(s));
+  return codes;
+}
+
+constexpr const char* kStatusUnits = "0 = intact, 1 = broken in tension, 2 = broken in shear";
+
+/// The particle and bond fields of one state (the final one or a snapshot) into `g` and `bonds`.
+void write_state(hid_t g, hid_t bonds, const std::vector<Vec3>& position_m, const std::vector<Vec3>& velocity_mps,
+                 const std::vector<Vec3>& start_m, const std::vector<std::array<std::uint32_t, 2>>& ends,
+                 const std::vector<BondStatus>& status) {
+  write_vec3(g, "position_m", position_m, "m");
+  write_vec3(g, "velocity_mps", velocity_mps, "m/s");
+  write_vec3(g, "displacement_m", displacement(position_m, start_m), "m");
+  h5::write_vector(g, "broken_bonds", broken_bonds_per_particle(position_m.size(), ends, status),
+                   "broken bonds of the particle");
+  h5::write_vector(bonds, "status", status_codes(status), kStatusUnits);
+}
+
+}  // namespace
+
+XdmfLayout write_breaks_and_state(hid_t f, const std::vector<BreakEvent>& breaks, const std::vector<Vec3>& position_m,
+                                  const std::vector<Vec3>& velocity_mps, const std::vector<double>& radius_m,
+                                  const std::vector<std::array<std::uint32_t, 2>>& bond_ends,
+                                  const std::vector<BondStatus>& bond_status, const lab::StateHistory& states) {
   h5::Handle br = h5::create_group(f, "breaks");
   const std::size_t nb = breaks.size();
   std::vector<double> bt_s(nb);
@@ -112,26 +159,42 @@ void write_breaks_and_state(hid_t f, const std::vector<BreakEvent>& breaks, cons
   h5::write_vector(br.id(), "bond", bond, "index into /bonds");
 
   h5::Handle pg = h5::create_group(f, "particles");
-  write_vec3(pg.id(), "position_m", position_m, "m");
-  write_vec3(pg.id(), "velocity_mps", velocity_mps, "m/s");
-  h5::write_vector(pg.id(), "radius_m", radius_m, "m");
-
   h5::Handle bg = h5::create_group(f, "bonds");
-  std::vector<double> ends;
-  ends.reserve(2 * bond_ends.size());
-  std::vector<std::int64_t> ends_i, status;
+  h5::write_vector(pg.id(), "radius_m", radius_m, "m");
+  write_state(pg.id(), bg.id(), position_m, velocity_mps, states.start_position_m, bond_ends, bond_status);
+  std::vector<std::int64_t> ends_i;
+  ends_i.reserve(2 * bond_ends.size());
   for (const auto& e : bond_ends) {
     ends_i.push_back(e[0]);
     ends_i.push_back(e[1]);
   }
-  for (auto s : bond_status) status.push_back(static_cast<std::int64_t>(s));
-  h5::write_vector(bg.id(), "ends", ends_i, "particle index pairs, flattened (n x 2)");
-  h5::write_vector(bg.id(), "status", status, "0 = intact, 1 = broken in tension, 2 = broken in shear");
+  h5::write_matrix(bg.id(), "ends", ends_i, bond_ends.size(), 2, "particle index pairs (n x 2)");
+
+  XdmfLayout layout;
+  layout.particles = position_m.size();
+  layout.bonds = bond_ends.size();
+  layout.breaks = nb;
+  if (states.snapshots.empty()) return layout;
+  h5::Handle sg = h5::create_group(f, "snapshots");
+  h5::write_attr(sg.id(), "layout", kSnapshotsLayout);
+  h5::write_attr(sg.id(), "count", static_cast<std::int64_t>(states.snapshots.size()));
+  for (std::size_t i = 0; i < states.snapshots.size(); ++i) {
+    const lab::Snapshot& snap = states.snapshots[i];
+    const std::string name = snapshot_group(i);
+    h5::Handle g = h5::create_group(sg.id(), name);
+    h5::write_attr(g.id(), "step", static_cast<std::int64_t>(snap.step));
+    h5::write_attr(g.id(), "time_s", snap.time_s);
+    write_state(g.id(), g.id(), snap.position_m, snap.velocity_mps, states.start_position_m, bond_ends,
+                snap.bond_status);
+    layout.snapshots.push_back({"/snapshots/" + name, snap.time_s, snap.step});
+  }
+  return layout;
 }
 
 void write_uniaxial_h5(const std::filesystem::path& path, const UniaxialRecord& rec) {
   const auto& r = *rec.result;
   h5::AtomicPath out(path);
+  XdmfLayout layout;
   {
     h5::Handle f = h5::create_file(out.tmp());
     write_provenance(f.id(), kUniaxialSchema, rec.command_line, rec.mix, rec.seed, rec.bulk_density_kg_m3);
@@ -195,10 +258,11 @@ void write_uniaxial_h5(const std::filesystem::path& path, const UniaxialRecord& 
     h5::write_vector(cur.id(), "broken_shear", bs, "1");
 
     write_profile_group(f.id(), r.profile);  // with --measure-spheres only
-    write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m, r.bond_ends,
-                           r.bond_status);
+    layout = write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m,
+                                    r.bond_ends, r.bond_status, r.states);
   }
   out.commit();
+  write_xdmf(path, layout);
 }
 
 }  // namespace dem::io

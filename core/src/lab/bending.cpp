@@ -175,6 +175,8 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
   const double max_travel = opt.max_fibre_strain * L * L / (6.0 * res.height_m);
   const auto max_steps = static_cast<std::uint64_t>(max_travel / (v * s.dt_s)) + 1 + kRampSteps / 2;
   const std::uint64_t start = s.steps;
+  SnapshotRecorder snapshots(opt.keep_final_state ? opt.snapshots : 0);
+  if (opt.keep_final_state) snapshots.start(s, res.states);
   double travel = 0.0;
   double peak = 0.0, imbalance = 0.0;
   std::uint64_t low_steps = 0;  // consecutive steps below the stop fraction
@@ -221,6 +223,7 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
     if (sample) {
       res.curve.push_back(point(k, load, support));
       if (carried) tracker.sample(s, load);
+      snapshots.offer(s, s.steps - start);
       if (carried && load >= peak) {
         peak_index = res.curve.size() - 1;
         imbalance = std::fabs(load - support) / std::max(1e-300, 0.5 * (load + support));
@@ -284,6 +287,7 @@ BendingResult run_bending(const Packing& packing, double bulk_density, const Mat
   res.breaks = s.bonds.events;
   res.profile = tracker.at_peak();
   if (opt.keep_final_state) {
+    snapshots.finish(s, s.steps - start, res.states);
     res.final_position_m = s.particles.position_m;
     res.final_velocity_mps = s.particles.velocity_mps;
     res.radius_m = s.particles.radius_m;

@@ -148,6 +148,8 @@ BrazilianResult run_brazilian(const Packing& packing, double bulk_density, const
   // sigma_t = 2F / (pi D t) (ISRM 1978 suggested method; elastic disc, Hertz 1883).
   const double to_stress = 2.0 / (units::kPi * res.diameter_m * res.thickness_m);
   const std::uint64_t start = s.steps;
+  SnapshotRecorder snapshots(opt.keep_final_state ? opt.snapshots : 0);
+  if (opt.keep_final_state) snapshots.start(s, res.states);
   const std::uint64_t max_steps = static_cast<std::uint64_t>(opt.max_strain / (opt.loading_rate_per_s * s.dt_s)) + 1;
   double peak = 0.0, imbalance = 0.0, initial_force = 0.0, disp_at_peak = 0.0;
   LoadPoint last;
@@ -184,6 +186,7 @@ BrazilianResult run_brazilian(const Packing& packing, double bulk_density, const
     if (k % opt.sample_every_steps == 0 || k == 1) {
       record(last);
       tracker.sample(s, last.force_n);
+      snapshots.offer(s, s.steps - start);
       if (opt.progress && k % 500 == 0)
         opt.progress({last.displacement_m, last.force_n, peak,
                       static_cast<std::size_t>(res.curve.back().broken_tension + res.curve.back().broken_shear), k});
@@ -213,6 +216,7 @@ BrazilianResult run_brazilian(const Packing& packing, double bulk_density, const
     res.break_distance_along_load = d[d.size() / 2];
   }
   if (opt.keep_final_state) {
+    snapshots.finish(s, s.steps - start, res.states);
     res.final_position_m = s.particles.position_m;
     res.final_velocity_mps = s.particles.velocity_mps;
     res.radius_m = s.particles.radius_m;

@@ -100,6 +100,8 @@ DirectTensionResult run_direct_tension(const Packing& packing, double bulk_densi
                                                std::min(half_y, 0.5 * res.gauge_length_m)));
   }
   const std::uint64_t start = s.steps;
+  SnapshotRecorder snapshots(opt.keep_final_state ? opt.snapshots : 0);
+  if (opt.keep_final_state) snapshots.start(s, res.states);
   const std::uint64_t max_steps = static_cast<std::uint64_t>(opt.max_strain / (opt.strain_rate_per_s * s.dt_s)) + 1;
   double peak = 0.0, imbalance = 0.0, initial_force = 0.0, strain_at_peak = 0.0, time_at_peak = 0.0;
   LoadPoint last;
@@ -136,6 +138,7 @@ DirectTensionResult run_direct_tension(const Packing& packing, double bulk_densi
     if (k % opt.sample_every_steps == 0 || k == 1) {
       record(last);
       tracker.sample(s, last.force_n);
+      snapshots.offer(s, s.steps - start);
       if (opt.progress && k % 500 == 0)
         opt.progress({last.displacement_m, last.force_n, peak,
                       static_cast<std::size_t>(res.curve.back().broken_tension + res.curve.back().broken_shear), k});
@@ -177,6 +180,7 @@ DirectTensionResult run_direct_tension(const Packing& packing, double bulk_densi
   res.broken_shear = s.bonds.count(BondStatus::BrokenShear);
   res.breaks = s.bonds.events;
   if (opt.keep_final_state) {
+    snapshots.finish(s, s.steps - start, res.states);
     res.final_position_m = s.particles.position_m;
     res.final_velocity_mps = s.particles.velocity_mps;
     res.radius_m = s.particles.radius_m;

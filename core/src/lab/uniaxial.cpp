@@ -168,6 +168,8 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
         spheres_along({x0, cy, zmid}, {x1, cy, zmid}, opt.measure_spheres, std::min(half_y, 0.5 * h0)));
   }
   const std::uint64_t start = s.steps;
+  SnapshotRecorder snapshots(opt.keep_final_state ? opt.snapshots : 0);
+  if (opt.keep_final_state) snapshots.start(s, res.states);
   double peak = 0.0;
   std::size_t peak_index = 0;
   double imbalance = 0.0;
@@ -207,6 +209,7 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
     if (k % opt.sample_every_steps == 0 || k == 1) {
       record(k, strain, stress, ftop, fbot);
       tracker.sample(s, stress * res.cross_section_m2);
+      snapshots.offer(s, s.steps - start);
       if (stress >= peak) peak_index = res.curve.size() - 1;
       if (opt.progress && k % 500 == 0)
         opt.progress({strain, stress, peak, static_cast<std::size_t>(res.curve.back().broken_tension + res.curve.back().broken_shear), k});
@@ -242,6 +245,7 @@ UniaxialResult run_uniaxial(const Packing& packing, double bulk_density, const M
   res.breaks = s.bonds.events;
   res.profile = tracker.at_peak();
   if (opt.keep_final_state) {
+    snapshots.finish(s, s.steps - start, res.states);
     res.final_position_m = s.particles.position_m;
     res.final_velocity_mps = s.particles.velocity_mps;
     res.radius_m = s.particles.radius_m;

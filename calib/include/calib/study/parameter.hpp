@@ -38,6 +38,13 @@ struct MicroParameter {
 /// "bond_modulus_gpa, contact_friction, ..." (for help texts and messages).
 [[nodiscard]] std::string parameter_names();
 
+/// The name without its unit suffix, words spaced: "bond strength", "contact friction".
+[[nodiscard]] std::string display_name(const MicroParameter& p);
+
+/// Axis title for plots: the name without its unit suffix, words spaced, unit in brackets:
+/// "bond strength [MPa]", "bond strength sdev [%]", "contact friction".
+[[nodiscard]] std::string axis_title(const MicroParameter& p);
+
 /// The parameter's value in its unit.
 [[nodiscard]] double value_in_unit(const MicroParameter& p, const dem::MaterialParams& m);
 

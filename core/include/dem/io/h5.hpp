@@ -61,9 +61,15 @@ void write_vector(hid_t loc, const std::string& name, std::span<const std::int64
 /// Row-major rows x cols float64 dataset.
 void write_matrix(hid_t loc, const std::string& name, std::span<const double> data, std::size_t rows,
                   std::size_t cols, std::string_view units);
+/// Row-major rows x cols int64 dataset.
+void write_matrix(hid_t loc, const std::string& name, std::span<const std::int64_t> data, std::size_t rows,
+                  std::size_t cols, std::string_view units);
 /// 1-D dataset of variable-length strings.
 void write_strings(hid_t loc, const std::string& name, const std::vector<std::string>& v);
 
+/// Extent of each dimension of a dataset (a path relative to `loc`, "/"-separated groups allowed).
+[[nodiscard]] std::vector<std::size_t> dataset_shape(hid_t loc, const std::string& name);
+/// Every dimension read flattened, row-major (an n x 2 dataset reads as 2n values).
 [[nodiscard]] std::vector<double> read_vector(hid_t loc, const std::string& name);
 [[nodiscard]] std::vector<std::int64_t> read_vector_int(hid_t loc, const std::string& name);
 /// Row-major data plus (rows, cols).

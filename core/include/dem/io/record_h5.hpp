@@ -10,6 +10,8 @@
 #include "dem/bonds.hpp"
 #include "dem/genesis.hpp"
 #include "dem/io/h5.hpp"
+#include "dem/io/xdmf.hpp"
+#include "dem/lab/snapshots.hpp"
 #include "dem/material.hpp"
 
 namespace dem::io {
@@ -22,11 +24,14 @@ void write_genesis_group(hid_t file, const GenesisOptions& options, const Packin
 /// bulk_density_kg_m3`.
 void write_provenance(hid_t file, const std::string& schema, const std::string& command_line, const std::string& mix,
                       std::uint64_t seed, double bulk_density_kg_m3);
-/// `/breaks` (time_s, position_m, mode, bond), `/particles` (final position_m, velocity_mps, radius_m)
-/// and `/bonds` (ends, status).
-void write_breaks_and_state(hid_t file, const std::vector<BreakEvent>& breaks, const std::vector<Vec3>& position_m,
-                            const std::vector<Vec3>& velocity_mps, const std::vector<double>& radius_m,
-                            const std::vector<std::array<std::uint32_t, 2>>& bond_ends,
-                            const std::vector<BondStatus>& bond_status);
+/// `/breaks` (time_s, position_m, mode, bond), `/particles` (final position_m, velocity_mps, radius_m,
+/// displacement_m from the start of loading, broken_bonds), `/bonds` (ends n x 2, status) and, with
+/// snapshots, `/snapshots` (layout kSnapshotsLayout, docs/visualisation.md). Returns what the XDMF
+/// sidecar references.
+XdmfLayout write_breaks_and_state(hid_t file, const std::vector<BreakEvent>& breaks,
+                                  const std::vector<Vec3>& position_m, const std::vector<Vec3>& velocity_mps,
+                                  const std::vector<double>& radius_m,
+                                  const std::vector<std::array<std::uint32_t, 2>>& bond_ends,
+                                  const std::vector<BondStatus>& bond_status, const lab::StateHistory& states);
 
 }  // namespace dem::io

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dem/bonds.hpp"
+#include "dem/lab/snapshots.hpp"
 #include "dem/genesis.hpp"
 #include "dem/lab/measurement.hpp"
 #include "dem/material.hpp"
@@ -58,6 +59,7 @@ struct BendingOptions {
   std::uint64_t bond_seed = 1;
   int threads = 0;
   bool keep_final_state = true;
+  std::size_t snapshots = 0;  ///< states kept over the loading (lab/snapshots.hpp); needs keep_final_state
   /// Measurement spheres on the vertical line through midspan (mid-depth), bottom to top, read at the
   /// sample with the largest load (0 = none): sigma_xx from the tensile to the compressive fibre
   /// (seed 004 Fig. 13 reads the same profile with measurement circles).
@@ -107,6 +109,7 @@ struct BendingResult {
   std::vector<double> radius_m;
   std::vector<std::array<std::uint32_t, 2>> bond_ends;
   std::vector<BondStatus> bond_status;
+  StateHistory states;  ///< start positions and --snapshots states (with keep_final_state)
 };
 
 /// Midspan deflection of a linear-elastic beam of Young's modulus E and Poisson's ratio nu under a

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dem/bonds.hpp"
+#include "dem/lab/snapshots.hpp"
 #include "dem/genesis.hpp"
 #include "dem/lab/load_curve.hpp"
 #include "dem/lab/measurement.hpp"
@@ -35,6 +36,7 @@ struct BrazilianOptions {
   std::uint64_t bond_seed = 1;
   int threads = 0;                   ///< 0 = all available
   bool keep_final_state = true;
+  std::size_t snapshots = 0;  ///< states kept over the loading (lab/snapshots.hpp); needs keep_final_state
   int measure_spheres = 0;           ///< spheres along the loaded diameter for the profile at the peak (0 = none)
   std::function<void(const LoadProgress&)> progress;  ///< called about every 500 steps
   [[nodiscard]] std::vector<std::string> validate() const;
@@ -66,6 +68,7 @@ struct BrazilianResult {
   std::vector<double> radius_m;
   std::vector<std::array<std::uint32_t, 2>> bond_ends;
   std::vector<BondStatus> bond_status;
+  StateHistory states;  ///< start positions and --snapshots states (with keep_final_state)
 };
 
 /// Elastic plane-stress field of a disc under two opposite point loads F along x (Hertz 1883;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dem/bonds.hpp"
+#include "dem/lab/snapshots.hpp"
 #include "dem/genesis.hpp"
 #include "dem/lab/load_curve.hpp"
 #include "dem/lab/measurement.hpp"
@@ -28,6 +29,7 @@ struct DirectTensionOptions {
   std::uint64_t bond_seed = 1;
   int threads = 0;
   bool keep_final_state = true;
+  std::size_t snapshots = 0;  ///< states kept over the loading (lab/snapshots.hpp); needs keep_final_state
   int measure_spheres = 0;           ///< spheres along x at mid-height for the profile at the peak (0 = none)
   std::function<void(const LoadProgress&)> progress;  ///< called about every 500 steps
   [[nodiscard]] std::vector<std::string> validate() const;
@@ -59,6 +61,7 @@ struct DirectTensionResult {
   std::vector<double> radius_m;
   std::vector<std::array<std::uint32_t, 2>> bond_ends;
   std::vector<BondStatus> bond_status;
+  StateHistory states;  ///< start positions and --snapshots states (with keep_final_state)
 };
 
 /// Runs the test on a packing (cube, prism or cylinder); InputError for bad options or a specimen

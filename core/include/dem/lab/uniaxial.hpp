@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dem/bonds.hpp"
+#include "dem/lab/snapshots.hpp"
 #include "dem/genesis.hpp"
 #include "dem/lab/measurement.hpp"
 #include "dem/material.hpp"
@@ -32,6 +33,7 @@ struct UniaxialOptions {
   std::uint64_t bond_seed = 1;         ///< per-bond strength draw
   int threads = 0;                     ///< 0 = all available
   bool keep_final_state = true;
+  std::size_t snapshots = 0;  ///< states kept over the loading (lab/snapshots.hpp); needs keep_final_state
   int measure_spheres = 0;             ///< spheres along x at mid-height for the stress profile at the peak (0 = none)
   std::function<void(const UniaxialProgress&)> progress;  ///< called about every 500 steps
 };
@@ -74,6 +76,7 @@ struct UniaxialResult {
   std::vector<double> radius_m;
   std::vector<std::array<std::uint32_t, 2>> bond_ends;
   std::vector<BondStatus> bond_status;
+  StateHistory states;  ///< start positions and --snapshots states (with keep_final_state)
 };
 
 /// The specimen of a lab test: particles of the packing (density from the bulk density), the

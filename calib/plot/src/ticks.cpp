@@ -118,6 +118,22 @@ std::vector<double> nice_ticks(double lo, double hi, int target_count) {
   return ticks;
 }
 
+std::vector<double> integer_ticks(double lo, double hi, int target_count) {
+  constexpr double kMaxExactInteger = 1e15;  // whole numbers stay exact doubles below 2^53
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return {};
+  if (lo > hi) std::swap(lo, hi);
+  if (std::abs(lo) > kMaxExactInteger || std::abs(hi) > kMaxExactInteger) return {};
+  const double step = hi > lo ? std::max(1.0, nice_step(hi - lo, target_count)) : 1.0;
+  const double k0 = std::floor(lo / step), k1 = std::ceil(hi / step);
+  std::vector<double> ticks;
+  for (double k = k0; k <= k1 && ticks.size() < 1000; k += 1.0) {
+    const double v = k * step;
+    ticks.push_back(v == 0.0 ? 0.0 : v);
+  }
+  if (ticks.size() < 2) ticks.push_back(ticks.empty() ? std::floor(lo) : ticks.back() + 1.0);
+  return ticks;
+}
+
 std::vector<double> log_ticks(double lo, double hi, int max_count) {
   if (!(lo > 0.0) || !(hi >= lo) || !std::isfinite(hi)) return {};
   // Exponents stay within normal doubles: 1e-307 > DBL_MIN and 1e308 < DBL_MAX.

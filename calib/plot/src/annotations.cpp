@@ -45,20 +45,31 @@ void add_obstacle(std::vector<Point>& samples, const Box& b) {
   }
 }
 
+/// One legend row: a series (line/marker sample) or a bar colour of a tornado chart.
+struct LegendEntry {
+  std::string label;
+  std::size_t series = 0;  ///< index into Chart::series when !bar
+  bool bar = false;
+  Rgb bar_colour = 0;
+};
+
 /// Legend box size and entry geometry.
 struct Legend {
-  std::vector<std::size_t> entries;  ///< series indices with a label
+  std::vector<LegendEntry> entries;
   int width = 0, height = 0, row = 0, sample = 0;
 };
 
 Legend measure_legend(const Chart& c, const Metrics& m) {
   Legend g;
-  int widest = 0;
   for (std::size_t i = 0; i < c.series.size(); ++i) {
-    if (c.series[i].label.empty()) continue;
-    g.entries.push_back(i);
-    widest = std::max(widest, raster::text_width(c.series[i].label, m.text));
+    if (!c.series[i].label.empty()) g.entries.push_back({c.series[i].label, i, false, 0});
   }
+  if (c.bar_baseline) {
+    if (!c.bar_low_label.empty()) g.entries.push_back({c.bar_low_label, 0, true, palette_colour(1)});
+    if (!c.bar_high_label.empty()) g.entries.push_back({c.bar_high_label, 0, true, palette_colour(0)});
+  }
+  int widest = 0;
+  for (const LegendEntry& e : g.entries) widest = std::max(widest, raster::text_width(e.label, m.text));
   g.row = m.text_h() + 2 * m.text;
   g.sample = 18 * m.text;
   g.width = 2 * m.gap + g.sample + 2 * m.gap + widest + 2 * m.gap;
@@ -126,8 +137,13 @@ std::vector<Point> data_samples(const Chart& c, const Layout& L) {
   if (!c.bars.empty()) {
     const std::vector<BarRows> rows = bar_rows(c, L);
     for (std::size_t i = 0; i < c.bars.size(); ++i) {
-      const double x0 = L.px(std::min(c.bars[i].low, c.bars[i].high));
-      const double x1 = L.px(std::max(c.bars[i].low, c.bars[i].high));
+      double lo = std::min(c.bars[i].low, c.bars[i].high);
+      double hi = std::max(c.bars[i].low, c.bars[i].high);
+      if (c.bar_baseline) {  // tornado bars start at the baseline
+        lo = std::min(lo, *c.bar_baseline);
+        hi = std::max(hi, *c.bar_baseline);
+      }
+      const double x0 = L.px(lo), x1 = L.px(hi);
       for (int y = rows[i].top; y <= rows[i].bottom; y += 4) {
         for (double x = x0; x <= x1; x += 4.0) samples.push_back({x, static_cast<double>(y)});
       }
@@ -192,21 +208,27 @@ void draw_legend(Canvas& cv, const Chart& c, const Layout& L, const std::vector<
   cv.fill_rect(x0, y0, x0, y0 + g.height - 1, kLegendBorder);
   cv.fill_rect(x0 + g.width - 1, y0, x0 + g.width - 1, y0 + g.height - 1, kLegendBorder);
   for (std::size_t e = 0; e < g.entries.size(); ++e) {
-    const std::size_t i = g.entries[e];
-    const Series& s = c.series[i];
-    const Rgb colour = series_colour(c, i);
+    const LegendEntry& entry = g.entries[e];
     const int row_top = y0 + m.gap + static_cast<int>(e) * g.row;
     const double yc = row_top + 0.5 * g.row;
     const double sx0 = x0 + 2 * m.gap, sx1 = sx0 + g.sample;
-    if (s.style != Series::Style::Markers) {
-      const Point line[2] = {{sx0, yc}, {sx1, yc}};
-      cv.stroke(line, m.line, colour, series_dash(s, m));
-    }
-    if (s.style != Series::Style::Line) {
-      draw_haloed_marker(cv, i, {0.5 * (sx0 + sx1), yc}, m.marker, 0.6 * m.text, colour);
+    if (entry.bar) {
+      cv.fill_rect(static_cast<int>(sx0), static_cast<int>(yc) - 2 * m.text, static_cast<int>(sx1),
+                   static_cast<int>(yc) + 2 * m.text, entry.bar_colour);
+    } else {
+      const std::size_t i = entry.series;
+      const Series& s = c.series[i];
+      const Rgb colour = series_colour(c, i);
+      if (s.style != Series::Style::Markers) {
+        const Point line[2] = {{sx0, yc}, {sx1, yc}};
+        cv.stroke(line, m.line, colour, series_dash(s, m));
+      }
+      if (s.style != Series::Style::Line) {
+        draw_haloed_marker(cv, i, {0.5 * (sx0 + sx1), yc}, m.marker, 0.6 * m.text, colour);
+      }
     }
     cv.draw_text(static_cast<int>(sx1) + 2 * m.gap,
-                 static_cast<int>(std::lround(yc)) - m.cap_h() / 2, s.label, m.text, kInk);
+                 static_cast<int>(std::lround(yc)) - m.cap_h() / 2, entry.label, m.text, kInk);
   }
 }
 

@@ -174,9 +174,14 @@ void draw_bars(Canvas& cv, const Chart& c, const Layout& L) {
     cv.set_clip({a.left + 1, a.top + 1, a.right - 1, a.bottom - 1});
     if (c.bar_baseline) {
       const double base = *c.bar_baseline;
-      if (lo < base) span(lo, std::min(hi, base), rows[i], below);
-      if (hi > base) span(std::max(lo, base), hi, rows[i], above);
-      if (lo == hi) span(lo, hi, rows[i], lo < base ? below : above);
+      // Longer segment first: when both ends lie on one side, the shorter stays visible on top.
+      if (std::abs(b.low - base) >= std::abs(b.high - base)) {
+        span(base, b.low, rows[i], below);
+        span(base, b.high, rows[i], above);
+      } else {
+        span(base, b.high, rows[i], above);
+        span(base, b.low, rows[i], below);
+      }
     } else {
       span(lo, hi, rows[i], above);
     }

@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// An RGB canvas with the few primitives charts need: crisp filled rectangles, anti-aliased
-/// strokes of any width (round caps and joins, optional dashes), discs and convex polygons, and
-/// bitmap text (font.hpp) scaled by integer factors, left-to-right or rotated to read upwards.
-/// Pixel centres are at integer coordinates. Everything is clipped to the canvas and to the
-/// current clip rectangle.
+/// The drawing surface of a chart: a cairo image surface (cairographics.org) with the few
+/// primitives charts need: crisp filled rectangles, anti-aliased strokes of any width (round caps
+/// and joins, optional dashes), discs and convex polygons, and text in DejaVu Sans (through
+/// cairo, FreeType and fontconfig), left-to-right or rotated to read upwards. Pixel centres are
+/// at integer coordinates. Everything is clipped to the canvas and to the current clip rectangle.
+#include <memory>
 #include <span>
 #include <string_view>
-#include <vector>
 
 #include "dem/plot/chart.hpp"
+
+typedef struct _cairo cairo_t;
+typedef struct _cairo_surface cairo_surface_t;
 
 namespace dem::plot::raster {
 
@@ -24,9 +27,15 @@ struct Dash {
 
 enum class TextDirection { Right, Up };
 
+/// The font family of every chart text.
+inline constexpr const char* kFontFamily = "DejaVu Sans";
+
 class Canvas {
  public:
   Canvas(int width, int height, Rgb background);
+  ~Canvas();
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
 
   [[nodiscard]] int width() const noexcept { return width_; }
   [[nodiscard]] int height() const noexcept { return height_; }
@@ -44,27 +53,23 @@ class Canvas {
   /// A convex polygon (either winding).
   void fill_convex(std::span<const Point> polygon, Rgb colour);
 
-  /// Text with its top-left corner at (x, y) for Right; for Up the text reads bottom to top and
-  /// (x, y) is the bottom-left corner of the rotated box (glyph tops face left).
+  /// Text of size `scale` (cap height 7 * scale px) with its top-left corner at (x, y) for
+  /// Right; for Up the text reads bottom to top and (x, y) is the bottom-left corner of the
+  /// rotated box (glyph tops face left).
   void draw_text(int x, int y, std::string_view utf8, int scale, Rgb colour,
                  TextDirection direction = TextDirection::Right);
 
   [[nodiscard]] Image release() &&;
 
  private:
-  void blend(int x, int y, Rgb colour, double alpha);
-  void cover_segment(Point a, Point b, double half_width);
-  void composite_mask(Rgb colour);
-
+  void set_colour(Rgb colour, double alpha = 1.0);
   int width_ = 0, height_ = 0;
-  PixelRect clip_{};
-  std::vector<std::uint8_t> rgb_;
-  std::vector<float> mask_;  ///< stroke coverage, 0 outside [mask_box_]
-  PixelRect mask_box_{};
-  bool mask_dirty_ = false;
+  cairo_surface_t* surface_ = nullptr;
+  cairo_t* cr_ = nullptr;
 };
 
-/// Text box size in pixels at a scale: width of the ink, height kRows * scale.
+/// Text box size in pixels at a scale: advance width of the text, height 9 * scale (7 rows of
+/// cap height above the baseline, 2 for descenders).
 [[nodiscard]] int text_width(std::string_view utf8, int scale);
 [[nodiscard]] int text_height(int scale);
 

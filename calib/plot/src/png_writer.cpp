@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
-// PNG encoding through libpng's simplified API (png_image_*), which reports errors as a return
-// value and message, so no setjmp/longjmp crosses C++ frames here.
-#include <png.h>
+// PNG encoding through cairo (cairo_surface_write_to_png_stream), into a temporary sibling that is
+// renamed over the target.
+#include <cairo.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -69,16 +70,38 @@ void write_png(const Image& image, const std::filesystem::path& path) {
   }
   if (path.filename().empty()) fail(path, "no file name");
   TempFile tmp(path);
-  png_image png;
-  std::memset(&png, 0, sizeof png);
-  png.version = PNG_IMAGE_VERSION;
-  png.width = static_cast<png_uint_32>(image.width);
-  png.height = static_cast<png_uint_32>(image.height);
-  png.format = PNG_FORMAT_RGB;
-  const int encoded = png_image_write_to_stdio(&png, tmp.file, 0, image.rgb.data(), 0, nullptr);
-  const std::string message = png.message;
-  png_image_free(&png);
-  if (encoded == 0) fail(path, "libpng: " + message);
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    const std::string why = cairo_status_to_string(cairo_surface_status(surface));
+    cairo_surface_destroy(surface);
+    fail(path, "cairo: " + why);
+  }
+  cairo_surface_flush(surface);
+  unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  std::size_t k = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x, k += 3) {
+      const std::uint32_t v = (std::uint32_t{image.rgb[k]} << 16) |
+                              (std::uint32_t{image.rgb[k + 1]} << 8) | image.rgb[k + 2];
+      std::memcpy(data + static_cast<std::ptrdiff_t>(y) * stride + 4 * x, &v, 4);
+    }
+  }
+  cairo_surface_mark_dirty(surface);
+  const cairo_status_t written = cairo_surface_write_to_png_stream(
+      surface,
+      [](void* closure, const unsigned char* bytes, unsigned int length) {
+        return std::fwrite(bytes, 1, length, static_cast<std::FILE*>(closure)) == length
+                   ? CAIRO_STATUS_SUCCESS
+                   : CAIRO_STATUS_WRITE_ERROR;
+      },
+      tmp.file);
+  cairo_surface_destroy(surface);
+  if (written != CAIRO_STATUS_SUCCESS) {
+    fail(path, written == CAIRO_STATUS_WRITE_ERROR ? std::strerror(errno)
+                                                   : cairo_status_to_string(written));
+  }
   if (!tmp.close()) fail(path, std::strerror(errno));
   std::error_code ec;
   std::filesystem::rename(tmp.name, path, ec);

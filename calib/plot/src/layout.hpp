@@ -38,7 +38,7 @@ struct AxisTicks {
 
 /// Sizes derived from the chart size: text scale, paddings, stroke widths.
 struct Metrics {
-  int text = 1;         ///< integer scale of the 5x7 font for labels
+  int text = 1;         ///< text size of labels: cap height 7 * text px (raster.hpp)
   int title = 2;        ///< scale for the title
   int pad = 5;          ///< outer padding
   int gap = 3;          ///< between related elements

@@ -16,6 +16,10 @@ namespace dem::plot {
 /// or hi is not finite. target_count < 1 acts as 1.
 [[nodiscard]] std::vector<double> nice_ticks(double lo, double hi, int target_count = 6);
 
+/// Ticks as nice_ticks, but at whole numbers only: the step is nice_step rounded up to at least 1,
+/// so an axis of counts never shows 1.5. Empty when lo or hi is not finite or beyond +-1e15.
+[[nodiscard]] std::vector<double> integer_ticks(double lo, double hi, int target_count = 6);
+
 /// Powers of ten from 10^floor(log10 lo) to 10^ceil(log10 hi), every n-th decade when there are
 /// more than max_count of them; exponents are kept within [-307, 308]. Empty unless
 /// 0 < lo <= hi and both are finite.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// PNG charts for reports, drawn in pure C++ (libpng only, no gnuplot or Python):
+/// PNG charts for reports, drawn with cairo (docs/visualisation.md):
 ///   * x-y charts: lines and/or markers, optional symmetric error bars, optional log axes,
 ///     reference lines (targets, tolerance bands) and a legend;
 ///   * horizontal bar charts (tornado charts) when Chart::bars is non-empty.
@@ -35,7 +35,10 @@ struct Series {
   bool dashed = false;
 };
 
-/// One bar of a horizontal bar chart, spanning [min(low, high), max(low, high)] on the value axis.
+/// One bar of a horizontal bar chart. Without a baseline it spans [min(low, high),
+/// max(low, high)] on the value axis. With Chart::bar_baseline set (a tornado chart) it is two
+/// segments from the baseline: to `low` in palette colour 1 and to `high` in palette colour 0
+/// (the longer one drawn first, so both stay visible when they point the same way).
 struct Bar {
   std::string label;  ///< category text drawn left of the bar
   double low = 0.0;
@@ -54,18 +57,22 @@ struct Axis {
   std::string label;
   bool log_scale = false;  ///< decade ticks; needs positive limits
   std::optional<double> min, max;
+  bool integer = false;  ///< whole-number ticks only (counts, evaluation numbers); linear axes
 };
 
 /// A whole chart. With bars, it is a horizontal bar chart: bars are drawn top to bottom in the
 /// given order (sort by span for a classic tornado), x is the value axis, y and series must be
-/// unused. With bar_baseline set, the part of each bar below the baseline takes palette colour 1
-/// and the part above palette colour 0, and the baseline is drawn; unset, bars are one colour.
+/// unused. With bar_baseline set, each bar is drawn from the baseline to its two ends (Bar), the
+/// baseline is drawn, and bar_low_label / bar_high_label (when not empty) name the two colours in
+/// a legend; unset, bars are one colour.
 struct Chart {
   std::string title;
   Axis x, y;
   std::vector<Series> series;
   std::vector<Bar> bars;
   std::optional<double> bar_baseline;
+  std::string bar_low_label;   ///< legend text of palette colour 1 (Bar::low) in a tornado chart
+  std::string bar_high_label;  ///< legend text of palette colour 0 (Bar::high) in a tornado chart
   std::vector<ReferenceLine> reference_lines;
   int width_px = 900;   ///< in [kMinSidePx, kMaxSidePx]
   int height_px = 600;  ///< in [kMinSidePx, kMaxSidePx]

@@ -37,6 +37,7 @@ void validate_axis(const Chart& c, const Axis& a, const char* name) {
     fail(c, n + ".min = " + std::to_string(*a.min) + " must be < " + n +
                 ".max = " + std::to_string(*a.max));
   }
+  if (a.log_scale && a.integer) fail(c, n + " cannot be both logarithmic and integer");
   if (a.log_scale && ((a.min && *a.min <= 0.0) || (a.max && *a.max <= 0.0))) {
     fail(c, n + " is a log axis and needs positive min/max");
   }

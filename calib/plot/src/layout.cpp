@@ -93,10 +93,11 @@ bool in_range(const Scale& s, double v) {
   return u >= -tol && u <= 1.0 + tol;
 }
 
-AxisTicks linear_ticks(const Scale& s, int target) {
+AxisTicks linear_ticks(const Scale& s, int target, bool integer = false) {
   AxisTicks t;
-  const double step = nice_step(s.hi - s.lo, target);
-  for (const double v : nice_ticks(s.lo, s.hi, target)) {
+  const double step = integer ? std::max(1.0, nice_step(s.hi - s.lo, target))
+                              : nice_step(s.hi - s.lo, target);
+  for (const double v : integer ? integer_ticks(s.lo, s.hi, target) : nice_ticks(s.lo, s.hi, target)) {
     if (!in_range(s, v)) continue;
     t.major.push_back(v);
     t.labels.push_back(format_tick(v, step));
@@ -143,7 +144,7 @@ AxisTicks log_axis_ticks(const Scale& s, int max_count, bool label_2_5) {
 }
 
 /// The densest ticks whose labels pass `fits` (labels are tried from dense to sparse).
-AxisTicks choose_ticks(const Scale& s, int target,
+AxisTicks choose_ticks(const Scale& s, int target, bool integer,
                        const std::function<bool(const AxisTicks&)>& fits) {
   if (s.log) {
     for (const bool label_2_5 : {true, false}) {
@@ -155,10 +156,10 @@ AxisTicks choose_ticks(const Scale& s, int target,
     return log_axis_ticks(s, 2, false);
   }
   for (int n = target; n >= 2; --n) {
-    AxisTicks t = linear_ticks(s, n);
+    AxisTicks t = linear_ticks(s, n, integer);
     if (fits(t)) return t;
   }
-  return linear_ticks(s, 1);
+  return linear_ticks(s, 1, integer);
 }
 
 Extent x_extent(const Chart& c) {
@@ -239,7 +240,7 @@ Layout compute_layout(const Chart& c) {
   } else {
     L.y = resolve(c.y, y_extent(c));
     const int min_spacing = m.text_h() + 3 * m.gap;
-    L.yt = choose_ticks(L.y, std::clamp(plot_h / (30 * m.text), 2, 10), [&](const AxisTicks& t) {
+    L.yt = choose_ticks(L.y, std::clamp(plot_h / (30 * m.text), 2, 10), c.y.integer, [&](const AxisTicks& t) {
       for (std::size_t i = 1; i < t.major.size(); ++i) {
         if (std::abs(L.y.unit(t.major[i]) - L.y.unit(t.major[i - 1])) * plot_h < min_spacing) {
           return false;
@@ -258,7 +259,7 @@ Layout compute_layout(const Chart& c) {
   for (int pass = 0; pass < 2; ++pass) {
     L.area.right = std::max(left + 20, w - 1 - right_margin);
     const int plot_w = L.area.right - L.area.left;
-    L.xt = choose_ticks(L.x, std::clamp(plot_w / (50 * m.text), 2, 10), [&](const AxisTicks& t) {
+    L.xt = choose_ticks(L.x, std::clamp(plot_w / (50 * m.text), 2, 10), c.x.integer, [&](const AxisTicks& t) {
       for (std::size_t i = 1; i < t.major.size(); ++i) {
         const double dist = std::abs(L.x.unit(t.major[i]) - L.x.unit(t.major[i - 1])) * plot_w;
         const double need = 0.5 * (raster::text_width(t.labels[i], m.text) +
