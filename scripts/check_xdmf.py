@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 """Reads a demcal XDMF sidecar with ParaView's own XDMF reader and checks it against the HDF5.
 
-Usage: pvpython scripts/check_xdmf.py run.xdmf [picture.png]
+Usage: pvbatch scripts/check_xdmf.py run.xdmf [picture.png]   (or pvpython)
 (or /usr/bin/python3 with Debian's python3-paraview and python3-h5py)
 
 For every grid of the file (particles, bonds, breaks and, with --snapshots, each state of the two
@@ -18,7 +18,7 @@ import h5py
 from paraview import servermanager
 from paraview import simple as pv
 
-xdmf = sys.argv[1]
+xdmf = os.path.abspath(sys.argv[1])  # Xdmf3 readers resolve the HDF5 name against the full path
 picture = sys.argv[2] if len(sys.argv) > 2 else None
 h5 = h5py.File(os.path.splitext(xdmf)[0] + ".h5", "r")
 problems = []

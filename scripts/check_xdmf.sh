@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Opens the XDMF sidecars of a small uniaxial, Brazilian and bending run with ParaView's own XDMF
 # reader and checks them against the HDF5 (scripts/check_xdmf.py). Needs the Debian packages
-# paraview (for pvpython and its XDMF reader, ~440 MB: not in CI's install_deps.sh) and
+# paraview (for pvbatch and its XDMF reader, ~440 MB: not in CI's install_deps.sh) and
 # python3-h5py. Usage: scripts/check_xdmf.sh [build dir] [out dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 out=${2:-$(mktemp -d)}
 mkdir -p "$out"
-py=$(command -v pvpython || true)
+py=$(command -v pvpython || command -v pvbatch || true)
 if [ -z "$py" ]; then
   echo "check_xdmf: pvpython not found (apt-get install paraview python3-h5py)" >&2
   exit 2
