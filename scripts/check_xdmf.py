@@ -8,19 +8,67 @@ Usage: pvbatch scripts/check_xdmf.py run.xdmf [picture.png]   (or pvpython)
 For every grid of the file (particles, bonds, breaks and, with --snapshots, each state of the two
 temporal collections) it checks the reader's point and cell counts and the array names and sizes
 against the datasets of run.h5, read with h5py. With a second argument it renders the final state
-(particles coloured by broken-bond count, broken bonds as red lines) off screen into that PNG.
+(particles shaded by broken-bond count, broken bonds as dark blue lines) off screen into that PNG.
 Exit 0 when everything matches, 1 with the mismatches listed.
 """
+import json
 import os
+import shutil
+import subprocess
 import sys
 
-import h5py
-from paraview import servermanager
-from paraview import simple as pv
+# h5py and ParaView link different HDF5 builds (serial, openmpi): one process cannot load both, so
+# the HDF5 side is read by a child process (this script with --facts) and handed over as JSON.
+FACTS = r"""
+import json, sys, h5py
+f = h5py.File(sys.argv[1], "r")
+out = {}
+def visit(name, obj):
+    if isinstance(obj, h5py.Dataset):
+        v = obj[()]
+        entry = {"shape": list(obj.shape)}
+        if obj.dtype.kind in "iu":
+            entry["sum"] = int(v.sum()) if v.size else 0
+            entry["nonzero"] = int((v != 0).sum()) if v.size else 0
+        out["/" + name] = entry
+    elif "time_s" in obj.attrs:
+        out["/" + name + "@time_s"] = float(obj.attrs["time_s"])
+f.visititems(visit)
+print(json.dumps(out))
+"""
+
+
+class H5Facts:
+    def __init__(self, path):
+        py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else shutil.which("python3")  # Debian python3-h5py
+        self.d = json.loads(subprocess.run([py, "-c", FACTS, path], check=True, capture_output=True,
+                                           text=True).stdout)
+
+    def __contains__(self, name):
+        return any(k == name or k.startswith(name + "/") for k in self.d)
+
+    def shape(self, path):
+        return tuple(self.d[path]["shape"])
+
+    def sum(self, path):
+        return self.d[path]["sum"]
+
+    def nonzero(self, path):
+        return self.d[path]["nonzero"]
+
+    def snapshots(self):
+        return sorted({k.split("/")[2] for k in self.d if k.startswith("/snapshots/") and "@" not in k})
+
+    def time(self, group):
+        return self.d[group + "@time_s"]
+
+
+from paraview import servermanager  # noqa: E402
+from paraview import simple as pv  # noqa: E402
 
 xdmf = os.path.abspath(sys.argv[1])  # Xdmf3 readers resolve the HDF5 name against the full path
 picture = sys.argv[2] if len(sys.argv) > 2 else None
-h5 = h5py.File(os.path.splitext(xdmf)[0] + ".h5", "r")
+h5 = H5Facts(os.path.splitext(xdmf)[0] + ".h5")
 problems = []
 
 
@@ -45,7 +93,7 @@ def blocks(mb, path=""):
 
 
 def check_particles(ds, group, label):
-    n = h5[group + "/position_m"].shape[0]
+    n = h5.shape(group + "/position_m")[0]
     expect(label + " points", ds.GetNumberOfPoints(), n)
     expect(label + " cells (one vertex per particle)", ds.GetNumberOfCells(), n)
     pd = ds.GetPointData()
@@ -59,12 +107,12 @@ def check_particles(ds, group, label):
     bb = pd.GetArray("broken_bonds")
     if bb is not None:
         expect(label + " sum of broken_bonds", int(sum(bb.GetValue(i) for i in range(n))),
-               int(h5[group + "/broken_bonds"][()].sum()))
+               h5.sum(group + "/broken_bonds"))
 
 
 def check_bonds(ds, status_path, label):
-    nb = h5["/bonds/ends"].shape[0]
-    expect(label + " shape of /bonds/ends", h5["/bonds/ends"].shape, (nb, 2))
+    nb = h5.shape("/bonds/ends")[0]
+    expect(label + " shape of /bonds/ends", h5.shape("/bonds/ends"), (nb, 2))
     expect(label + " lines", ds.GetNumberOfCells(), nb)
     st = ds.GetCellData().GetArray("status")
     if st is None:
@@ -72,19 +120,21 @@ def check_bonds(ds, status_path, label):
         return
     expect(label + " status tuples", st.GetNumberOfTuples(), nb)
     broken = sum(1 for i in range(nb) if st.GetValue(i) != 0)
-    expect(label + " broken bonds", broken, int((h5[status_path][()] != 0).sum()))
+    expect(label + " broken bonds", broken, h5.nonzero(status_path))
 
 
 reader = pv.XDMFReader(FileNames=[xdmf])
 reader.UpdatePipelineInformation()
 times = list(reader.TimestepValues) if reader.TimestepValues else []
-snapshots = sorted(h5["/snapshots"].keys()) if "snapshots" in h5 else []
+snapshots = h5.snapshots()
 expect("time steps", len(times), len(snapshots))
 for k, t in enumerate(times):
-    expect(f"time of state {k}", t, float(h5[f"/snapshots/{snapshots[k]}"].attrs["time_s"]))
+    expect(f"time of state {k}", t, h5.time(f"/snapshots/{snapshots[k]}"))
 
 steps = list(enumerate(times)) if times else [(None, None)]
 for k, t in steps:
+    # Always at a stored time: ParaView 5.11's XDMF reader crashes when asked for a time before the
+    # first state of a temporal collection (t = 0 for UpdatePipeline()).
     reader.UpdatePipeline(t) if t is not None else reader.UpdatePipeline()
     data = servermanager.Fetch(reader)
     found = dict(blocks(data))
@@ -98,24 +148,24 @@ for k, t in steps:
         elif leaf == "bonds":
             check_bonds(ds, "/bonds/status", "bonds")
         elif leaf == "breaks":
-            expect("breaks points", ds.GetNumberOfPoints(), h5["/breaks/position_m"].shape[0])
+            expect("breaks points", ds.GetNumberOfPoints(), h5.shape("/breaks/position_m")[0])
             for a in ("mode", "time_s"):
                 if ds.GetPointData().GetArray(a) is None:
                     problems.append(f"breaks: no point array {a}")
-        elif leaf.startswith("particles "):
-            check_particles(ds, "/snapshots/" + leaf.split()[-1], leaf)
-        elif leaf.startswith("bonds "):
-            check_bonds(ds, "/snapshots/" + leaf.split()[-1] + "/status", leaf)
+        elif leaf == "particles over time" and k is not None:  # the reader names the collection
+            check_particles(ds, "/snapshots/" + snapshots[k], f"particles at state {k}")
+        elif leaf == "bonds over time" and k is not None:
+            check_bonds(ds, "/snapshots/" + snapshots[k] + "/status", f"bonds at state {k}")
         else:
             problems.append(f"unexpected block {name}")
     if k is not None:
-        want = {"particles", "bonds", "particles " + snapshots[k], "bonds " + snapshots[k]}
-        if "breaks" in h5 and h5["/breaks/position_m"].shape[0] > 0:
+        want = {"particles", "bonds", "particles over time", "bonds over time"}
+        if h5.shape("/breaks/position_m")[0] > 0:
             want.add("breaks")
         expect(f"blocks at state {k}", sorted(n.split("/")[-1] for n in found), sorted(want))
 
 if picture:
-    # The final state: particles as spheres-ish points coloured by broken bonds, broken bonds red.
+    # The final state: particles as translucent spheres shaded by broken-bond count, broken bonds as dark blue lines.
     view = pv.CreateView("RenderView")
     view.ViewSize = [1000, 800]
     view.Background = [1, 1, 1]
@@ -141,9 +191,10 @@ if picture:
     gd = pv.Show(glyph, view)
     pv.ColorBy(gd, ("POINTS", "broken_bonds"))
     lut = pv.GetColorTransferFunction("broken_bonds")
-    lut.ApplyPreset("Blues", True)
+    lut.ApplyPreset("Reds", True)
+    lut.InvertTransferFunction()  # the preset runs dark to light: intact particles pale, broken ones red
     lut.RescaleTransferFunction(0.0, 4.0)
-    gd.Opacity = 0.35
+    gd.Opacity = 0.3
     bar = pv.GetScalarBar(lut, view)
     bar.Title = "broken bonds of the particle"
     bar.ComponentTitle = ""
@@ -151,7 +202,7 @@ if picture:
     gd.SetScalarBarVisibility(view, True)
     bd = pv.Show(broken, view)
     pv.ColorBy(bd, None)
-    bd.AmbientColor = bd.DiffuseColor = [0.84, 0.37, 0.0]
+    bd.AmbientColor = bd.DiffuseColor = [0.0, 0.2, 0.55]
     bd.LineWidth = 3.0
     view.CameraPosition = [0.12, -0.2, 0.1]
     view.CameraFocalPoint = [0.0, 0.0, 0.0]

@@ -10,8 +10,8 @@ img=docs/img
 work=$(mktemp -d)
 mkdir -p "$img"
 q="--quiet --threads 1"
-"$demcal" simulate --mix "Gravel A" --pb-strength-mpa 24.5 --resolution coarse $q \
-  --plot "$img/uniaxial_stress_strain.png" >/dev/null
+"$demcal" simulate --mix "Gravel A" --pb-strength-mpa 24.5 --resolution coarse $q --snapshots 10 \
+  --h5 "$work/uniaxial.h5" --plot "$img/uniaxial_stress_strain.png" >/dev/null
 "$demcal" simulate --mix "Light N" --pb-strength-mpa 10 --test bending3 --shape prism --width-mm 200 \
   --depth-mm 50 --height-mm 50 --target-particles 800 $q --plot "$img/bending_load_deflection.png" >/dev/null
 "$demcal" simulate --mix "Light N" --pb-strength-mpa 10 --test brazilian --width-mm 50 --target-particles 400 \
@@ -25,8 +25,9 @@ cp "$work/cal/curves.png" "$img/calibration_curves.png"
 cp "$work/sens/sensitivity.png" "$img/sensitivity_tornado.png"
 py=$(command -v pvpython || command -v pvbatch || true)
 if [ -n "$py" ]; then
-  "$py" scripts/check_xdmf.py "$work/brazilian.xdmf" "$img/brazilian_broken.png"
+  "$py" scripts/check_xdmf.py "$work/brazilian.xdmf"
+  "$py" scripts/check_xdmf.py "$work/uniaxial.xdmf" "$img/uniaxial_broken.png"  # needs an X display (Xvfb)
 else
-  echo "make_viz_examples: no pvpython/pvbatch; $img/brazilian_broken.png not rendered" >&2
+  echo "make_viz_examples: no pvpython/pvbatch; $img/uniaxial_broken.png not rendered" >&2
 fi
 echo "pictures in $img (runs in $work)"

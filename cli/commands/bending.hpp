@@ -21,9 +21,9 @@ struct BendingRun {
   double pb_strength_pa = 0.0;
   std::uint64_t seed = 1;
   std::string h5, command_line;
-  std::string plot;  ///< load-deflection PNG (empty: none)
   bool json = false;
   std::function<void(const std::string&)> progress;  ///< throttled progress lines (stderr)
+  std::string plot;  ///< load-deflection PNG (empty: none)
 };
 
 /// Returns the exit code (0); throws dem::RunError on a numerical failure, dem::InputError on bad input.

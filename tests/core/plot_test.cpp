@@ -410,7 +410,7 @@ TEST(Plot, TornadoSegmentsStartAtTheBaselineInTheirLegendColours) {
   };
   EXPECT_EQ(at(0.25), dem::plot::palette_colour(1));
   EXPECT_EQ(at(1.0), dem::plot::palette_colour(0));
-  EXPECT_EQ(at(-0.5), 0xFFFFFFu);
+  EXPECT_EQ(at(-0.75), 0xFFFFFFu);
   // The legend: swatches of both colours outside the bar rows.
   int low = 0, high = 0;
   for (int y = a.top; y <= a.bottom; ++y) {

@@ -333,7 +333,7 @@ void write_sensitivity(const SensitivityResult& r, const StudyFiles& files, cons
       c.bars.push_back({std::move(label), change(*lo), change(*hi)});
     }
     c.width_px = 1100;
-    c.height_px = std::max(300, 120 + 50 * static_cast<int>(c.bars.size()));
+    c.height_px = std::max(450, 160 + 70 * static_cast<int>(c.bars.size()));  // >= 450: text size 2
     dem::plot::write_png(c, png);
   };
   write_study_files(files, out);

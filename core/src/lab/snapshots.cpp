@@ -26,8 +26,10 @@ void SnapshotRecorder::offer(const System& s, std::uint64_t step) {
   std::size_t w = 0;
   for (std::size_t r = 0; r < kept_.size(); ++r) {
     if (index_[r] % stride_ != 0) continue;
-    index_[w] = index_[r];
-    kept_[w] = std::move(kept_[r]);
+    if (w != r) {  // no self-move: it would empty the vectors
+      index_[w] = index_[r];
+      kept_[w] = std::move(kept_[r]);
+    }
     ++w;
   }
   index_.resize(w);
