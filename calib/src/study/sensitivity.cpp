@@ -313,8 +313,8 @@ void write_sensitivity(const SensitivityResult& r, const StudyFiles& files, cons
               short_number(100.0 * r.step_fraction) + " %)";
     c.x.label = "change of the mean peak stress [%]";
     c.bar_baseline = 0.0;
-    c.bar_low_label = "parameter at its lowest value";
-    c.bar_high_label = "parameter at its highest value";
+    c.bar_low_label = "at the lowest value";  // short: the box fits beside the bars
+    c.bar_high_label = "at the highest value";
     for (const auto& e : r.ranked) {
       const MicroParameter& p = *r.parameters[e.parameter];
       // The lowest and highest run levels (skipped levels left out) and their changes.
