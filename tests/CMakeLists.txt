@@ -60,6 +60,7 @@ dem_test(core/validation dem::io)
 dem_test(calib/executor dem::calib)
 dem_test(cli/bad_inputs_cli dem::io nlohmann_json::nlohmann_json)
 dem_test(cli/flat_joint_cli dem::io nlohmann_json::nlohmann_json)
+dem_test(cli/xdmf_cli dem::io nlohmann_json::nlohmann_json)
 
 if(DEMCAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

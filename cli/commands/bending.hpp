@@ -23,6 +23,7 @@ struct BendingRun {
   std::string h5, command_line;
   bool json = false;
   std::function<void(const std::string&)> progress;  ///< throttled progress lines (stderr)
+  std::string plot;  ///< load-deflection PNG (empty: none)
 };
 
 /// Returns the exit code (0); throws dem::RunError on a numerical failure, dem::InputError on bad input.
