@@ -23,7 +23,7 @@ install(TARGETS ${_demcal_exported} EXPORT demcalTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS demcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(_dir core/include estimator/include calib/include)
+foreach(_dir core/include estimator/include calib/include calib/plot/include)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/datasets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/demcal/datasets

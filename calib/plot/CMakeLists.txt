@@ -12,5 +12,5 @@ add_library(demcal_plot
   src/ticks.cpp
 )
 add_library(dem::plot ALIAS demcal_plot)
-target_include_directories(demcal_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(demcal_plot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(demcal_plot PUBLIC demcal_util PRIVATE PkgConfig::CAIRO demcal_warnings)
