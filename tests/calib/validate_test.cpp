@@ -108,10 +108,13 @@ TEST(Validate, StandInTensileMissesTheFcTrendAndTheAnalysisFindsIt) {
   const auto& s = *tensile->search;
   ASSERT_TRUE(s.added) << s.step.decision;
   const auto& c = s.candidates.candidates[*s.added];
-  // DEM/lab falls as the lab strength rises: a strength column (lab fc or sigma_pb, which track each
-  // other), with a negative exponent.
+  // DEM/lab falls as the lab strength rises, so the factor the DEM lacks rises with a strength column
+  // (lab fc or sigma_pb, which track each other): a positive exponent.
   EXPECT_TRUE(c.column == "lab_fc_mpa" || c.column == "sigma_pb_mpa") << c.label();
-  EXPECT_LT(s.step.scores.front().coefficient.front(), 0.0);
+  for (const auto& sc : s.step.scores)
+    if (sc.candidate == *s.added) {
+      EXPECT_GT(sc.coefficient.front(), 0.0);
+    }
   EXPECT_LT(*s.with_effect.loo_mean_abs_rel_error, 0.5 * *s.scaled.loo_mean_abs_rel_error);
   EXPECT_LE(s.with_effect.mean_abs_rel_error, s.scaled.mean_abs_rel_error);
   EXPECT_FALSE(calib::validation_text(rep).empty());
