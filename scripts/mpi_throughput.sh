@@ -31,8 +31,8 @@ for i in $(seq 1 "$REPEAT"); do
   t1=$(date +%s.%N)
   "${MPIRUN[@]}" -n $((W + 1)) "$DEMCAL" "${args[@]}" --out "$OUT/mpi$i" --executor mpi >"$OUT/mpi$i.json"
   t2=$(date +%s.%N)
-  cmp -s <(grep -v wall_seconds "$OUT/local$i.json" | sed 's/local[0-9]*/X/g') \
-         <(grep -v wall_seconds "$OUT/mpi$i.json" | sed 's/mpi[0-9]*/X/g') || echo "  (results differ!)"
+  cmp -s <(grep -v -e wall_seconds -e '"csv"' -e '"h5"' -e '"png"' "$OUT/local$i.json") \
+         <(grep -v -e wall_seconds -e '"csv"' -e '"h5"' -e '"png"' "$OUT/mpi$i.json") || echo "  (results differ!)"
   tl=$(echo "$t1 - $t0" | bc); tm=$(echo "$t2 - $t1" | bc)
   eff=$(echo "scale=4; $tl / $tm" | bc)
   effs+=("$eff")

@@ -7,31 +7,25 @@
 #include <mutex>
 #include <thread>
 
+#include "batch.hpp"
 #include "dem/error.hpp"
 
 namespace calib {
 
-// One submitted batch: its tasks, where the outcomes go, and how many are still running.
-struct Batch {
-  const std::vector<UcsTask>* tasks = nullptr;
-  std::vector<UcsOutcome> outcomes;
-  const TaskDone* on_done = nullptr;
-  std::size_t remaining = 0;
-  std::condition_variable finished;
-};
+using detail::Job;
 
 struct LocalExecutor::Impl {
   int threads_per_run = 1;
   std::mutex mutex;
   std::condition_variable work_ready;
-  std::deque<std::pair<Batch*, std::size_t>> queue;  // (batch, task index), in submission order
+  std::deque<Job> queue;  // in submission order
   std::mutex callback_mutex;                         // serialises on_done calls
   bool stopping = false;
   std::vector<std::thread> workers;
 
   void work() {
     for (;;) {
-      std::pair<Batch*, std::size_t> job;
+      Job job;
       {
         std::unique_lock lock(mutex);
         work_ready.wait(lock, [&] { return stopping || !queue.empty(); });
@@ -39,19 +33,7 @@ struct LocalExecutor::Impl {
         job = queue.front();
         queue.pop_front();
       }
-      Batch& b = *job.first;
-      UcsOutcome outcome = run_ucs_task((*b.tasks)[job.second], threads_per_run);
-      if (b.on_done && *b.on_done) {
-        std::lock_guard cb(callback_mutex);
-        try {
-          (*b.on_done)(job.second, outcome);
-        } catch (...) {
-          // A progress callback must not take a worker down; the outcome is still delivered.
-        }
-      }
-      std::lock_guard lock(mutex);
-      b.outcomes[job.second] = std::move(outcome);
-      if (--b.remaining == 0) b.finished.notify_all();
+      detail::deliver(job, run_ucs_task((*job.first->tasks)[job.second], threads_per_run), mutex, callback_mutex);
     }
   }
 };
@@ -76,17 +58,7 @@ LocalExecutor::~LocalExecutor() {
 int LocalExecutor::concurrency() const { return static_cast<int>(impl_->workers.size()); }
 
 std::vector<UcsOutcome> LocalExecutor::run(const std::vector<UcsTask>& batch, const TaskDone& on_done) {
-  if (batch.empty()) return {};
-  Batch b;
-  b.tasks = &batch;
-  b.outcomes.resize(batch.size());
-  b.on_done = &on_done;
-  b.remaining = batch.size();
-  std::unique_lock lock(impl_->mutex);
-  for (std::size_t i = 0; i < batch.size(); ++i) impl_->queue.emplace_back(&b, i);
-  impl_->work_ready.notify_all();
-  b.finished.wait(lock, [&] { return b.remaining == 0; });
-  return std::move(b.outcomes);
+  return detail::submit_and_wait(batch, on_done, impl_->mutex, impl_->queue, &impl_->work_ready);
 }
 
 }  // namespace calib

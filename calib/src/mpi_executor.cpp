@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "calib/mpi_executor.hpp"
 
+#include "batch.hpp"
 #include "dem/error.hpp"
 
 #ifdef DEMCAL_HAVE_MPI
@@ -161,16 +162,7 @@ void mpi_worker_loop(int threads_per_run) {
   }
 }
 
-namespace {
-struct MpiBatch {
-  const std::vector<UcsTask>* tasks = nullptr;
-  std::vector<UcsOutcome> outcomes;
-  const TaskDone* on_done = nullptr;
-  std::size_t remaining = 0;
-  std::condition_variable finished;
-};
-using Job = std::pair<MpiBatch*, std::size_t>;
-}  // namespace
+using detail::Job;
 
 struct MpiExecutor::Impl {
   int size = 1;
@@ -191,24 +183,13 @@ struct MpiExecutor::Impl {
       running[static_cast<std::size_t>(rank)].reset();
     }
     in_flight.busy[rank].store(0);
-    MpiBatch& b = *job.first;
     if (!outcome.ok) {
       std::lock_guard cb(callback_mutex);
-      std::cerr << "[mpi] task " << job.second + 1 << "/" << b.tasks->size() << " of a batch ("
-                << task_label((*b.tasks)[job.second]) << ") failed on rank " << rank << ": " << outcome.message
+      std::cerr << "[mpi] task " << job.second + 1 << "/" << job.first->tasks->size() << " of a batch ("
+                << task_label((*job.first->tasks)[job.second]) << ") failed on rank " << rank << ": " << outcome.message
                 << std::endl;
     }
-    if (b.on_done && *b.on_done) {
-      std::lock_guard cb(callback_mutex);
-      try {
-        (*b.on_done)(job.second, outcome);
-      } catch (...) {
-        // A progress callback must not take the dispatcher down; the outcome is still delivered.
-      }
-    }
-    std::lock_guard lock(mutex);
-    b.outcomes[job.second] = std::move(outcome);
-    if (--b.remaining == 0) b.finished.notify_all();
+    detail::deliver(job, std::move(outcome), mutex, callback_mutex);
   }
 
   void dispatch() {
@@ -305,16 +286,7 @@ int MpiExecutor::concurrency() const { return impl_->local ? 1 : impl_->size - 1
 
 std::vector<UcsOutcome> MpiExecutor::run(const std::vector<UcsTask>& batch, const TaskDone& on_done) {
   if (impl_->local) return impl_->local->run(batch, on_done);
-  if (batch.empty()) return {};
-  MpiBatch b;
-  b.tasks = &batch;
-  b.outcomes.resize(batch.size());
-  b.on_done = &on_done;
-  b.remaining = batch.size();
-  std::unique_lock lock(impl_->mutex);
-  for (std::size_t i = 0; i < batch.size(); ++i) impl_->queue.emplace_back(&b, i);
-  b.finished.wait(lock, [&] { return b.remaining == 0; });
-  return std::move(b.outcomes);
+  return detail::submit_and_wait(batch, on_done, impl_->mutex, impl_->queue, nullptr);
 }
 
 }  // namespace calib

@@ -5,9 +5,7 @@
 // savings report files (Table 2 as our DEM sees it feeds `demcal estimator fit` and `--estimator-params`).
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,7 +25,6 @@
 #include "estimator/dataset.hpp"
 #include "estimator/params_io.hpp"
 
-extern char** environ;
 
 namespace {
 
@@ -95,19 +92,10 @@ TEST(CalibrateCli, TheSameCommandAgainResumesFromTheDefaultHistory) {
 
 // Starts demcal in the background (stdout/stderr to files) and returns its pid.
 pid_t spawn_demcal(const fs::path& dir, const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{DEMCAL_BINARY};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : argv_s) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, (dir / "bg_stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (dir / "bg_stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, DEMCAL_BINARY, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  EXPECT_EQ(rc, 0);
+  std::vector<std::string> argv{DEMCAL_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const pid_t pid = demcal::test::spawn_in(dir, argv);
+  EXPECT_GT(pid, 0);
   return pid;
 }
 

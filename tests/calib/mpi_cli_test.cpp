@@ -6,9 +6,7 @@
 // rank 0 naming the task that was lost.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,8 +21,6 @@
 
 #include "calib/history.hpp"
 #include "support/cli_run.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -60,18 +56,9 @@ demcal::test::CliRun run_in(const fs::path& dir, int ranks, const std::string& a
   return r;
 }
 
-pid_t spawn(const fs::path& dir, std::vector<std::string> argv_s) {
-  std::vector<char*> argv;
-  for (auto& s : argv_s) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, (dir / "bg_stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (dir / "bg_stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv_s.front().c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  EXPECT_EQ(rc, 0);
+pid_t spawn(const fs::path& dir, const std::vector<std::string>& argv) {
+  const pid_t pid = demcal::test::spawn_in(dir, argv);
+  EXPECT_GT(pid, 0);
   return pid;
 }
 

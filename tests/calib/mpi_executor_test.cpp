@@ -100,11 +100,17 @@ TEST(MpiExecutor, OneCacheFileWhenSeveralRanksMakeTheSamePacking) {
   EXPECT_EQ(files, 1u);
 }
 
-TEST(MpiExecutor, ConcurrentBatchesShareTheWorkersAndKeepTheirOrder) {
+// A stand-in task of Gravel A (a known strength law, milliseconds per run).
+calib::UcsTask standin_task() {
   static const dem::MixTable table = dem::load_mix_table(dem::bundled_mix_table());
   calib::UcsTask proto = calib::task_for_mix(table.find("Gravel A"));
   proto.backend = calib::Backend::StandIn;
   proto.standin = calib::standin_for_mix(table.find("Gravel A"), 25e6);
+  return proto;
+}
+
+TEST(MpiExecutor, ConcurrentBatchesShareTheWorkersAndKeepTheirOrder) {
+  calib::UcsTask proto = standin_task();
   proto.standin.delay_s = 0.02;
   proto.cache_dir = work_dir("standin") / "cache";
   std::vector<std::vector<calib::UcsTask>> batches(3);
@@ -129,10 +135,7 @@ TEST(MpiExecutor, ConcurrentBatchesShareTheWorkersAndKeepTheirOrder) {
 }
 
 TEST(MpiExecutor, AFailingTaskIsAFailedOutcomeWithItsMessage) {
-  static const dem::MixTable table = dem::load_mix_table(dem::bundled_mix_table());
-  calib::UcsTask proto = calib::task_for_mix(table.find("Gravel A"));
-  proto.backend = calib::Backend::StandIn;
-  proto.standin = calib::standin_for_mix(table.find("Gravel A"), 25e6);
+  calib::UcsTask proto = standin_task();
   proto.standin.fail_genesis_seed = 2;
   const auto tasks = calib::seeded_tasks(proto, 1, 3);
   const auto out = mpi().run(tasks);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Runs the demcal binary as a user would (stdout/stderr captured, exit code returned).
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +12,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+extern char** environ;
 
 namespace demcal::test {
 
@@ -66,6 +71,22 @@ inline CliRun demcal_in(const std::filesystem::path& dir, const std::string& arg
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+/// Starts argv[0] with `argv` in the background, stdout/stderr to `dir`/bg_stdout.txt and
+/// bg_stderr.txt; returns its pid (-1 if it could not start).
+inline pid_t spawn_in(const std::filesystem::path& dir, std::vector<std::string> argv_s) {
+  std::vector<char*> argv;
+  for (auto& s : argv_s) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (dir / "bg_stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir / "bg_stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv_s.front().c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
 }
 
 }  // namespace demcal::test
