@@ -413,7 +413,7 @@ int run_simulate(const SimulateFlags& f) {
   }
   if (bending) {
     BendingRun run{&mix, &cfg.genesis, &packing, &cfg.material, bend, *cfg.pb_strength_pa, cfg.seed, f.h5,
-                   f.command_line, f.json, [&](const std::string& line) { progress.line(line); }};
+                   f.command_line, f.json, [&](const std::string& line) { progress.line(line); }, f.plot};
     run.options.bond_seed = cfg.seed;
     run.options.threads = f.threads;
     run.options.measure_spheres = f.measure_spheres;

@@ -94,6 +94,8 @@ TEST(MpiExecutor, OneCacheFileWhenSeveralRanksMakeTheSamePacking) {
   }
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(cache)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 5 && name.compare(name.size() - 5, 5, ".lock") == 0) continue;  // the packing's advisory lock (dem/file_lock.hpp)
     ++files;
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
   }
