@@ -19,10 +19,15 @@ namespace dem::resources {
 /// Particles genesis will make for these options (the target count, or the resolution's count scaled
 /// by the specimen volume, as generate_packing does). Inline: dem::util holds this file, dem::core
 /// the genesis.
+// GCC 12 at -O1 with the sanitizers reports the engaged optional's payload as maybe-uninitialized
+// (a known false positive of -Wmaybe-uninitialized on std::optional); the sanitizer job builds -Werror.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 [[nodiscard]] inline double expected_particles(const GenesisOptions& g) {
   if (g.target_particles) return *g.target_particles;
   return target_particles_150mm_cube(g.resolution) * g.geometry.volume_m3() / (0.15 * 0.15 * 0.15);
 }
+#pragma GCC diagnostic pop
 
 struct RunEstimate {
   double particles = 0.0;   ///< per run
