@@ -22,5 +22,6 @@ tests=(core_csv_test core_h5_test core_validation_test core_two_sphere_test core
        cli_bad_inputs_cli_test fuzz_readers)
 cmake --build build-asan -j"$(nproc)" --target demcal "${tests[@]}"
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:exitcode=86"
+export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -L fast
