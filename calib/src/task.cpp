@@ -253,7 +253,9 @@ void run_standin(const UcsTask& t, const dem::Packing& packing, UcsOutcome& out)
   if (t.test != LabTest::Brazilian)
     out.young_modulus_pa = law.reference_young_pa * (b.effective_modulus_pa / law.reference_modulus_pa) *
                            std::pow(kappa, law.young_ratio_exponent) * f;
-  if (t.test == LabTest::Uniaxial) out.poisson_ratio = law.reference_poisson * std::pow(kappa, law.poisson_ratio_exponent) * f;
+  if (t.test == LabTest::Uniaxial)
+    out.poisson_ratio = law.reference_poisson * std::pow(kappa, law.poisson_ratio_exponent) *
+                        std::pow(b.tensile_strength_pa / law.reference_bond_pa, law.poisson_strength_exponent) * f;
   out.ok = std::isfinite(out.peak_stress_pa) && out.peak_stress_pa > 0.0 && std::isfinite(out.young_modulus_pa);
   out.peak_found = out.ok;
   if (!out.ok) out.message = "stand-in: non-finite strength";
@@ -362,7 +364,8 @@ std::vector<std::string> StandInLaw::validate() const {
   for (const auto& [name, v] : {std::pair<const char*, double>{"cohesion_exponent", cohesion_exponent},
                                 {"tensile_cohesion_exponent", tensile_cohesion_exponent},
                                 {"young_ratio_exponent", young_ratio_exponent},
-                                {"poisson_ratio_exponent", poisson_ratio_exponent}})
+                                {"poisson_ratio_exponent", poisson_ratio_exponent},
+                                {"poisson_strength_exponent", poisson_strength_exponent}})
     if (!(std::isfinite(v) && std::fabs(v) <= 5.0)) e.push_back(std::string("standin.") + name + " must be in [-5, 5]");
   if (!(packing_spread >= 0.0 && packing_spread <= 0.5))
     e.push_back("standin.packing_spread = " + std::to_string(packing_spread) + " outside [0, 0.5]");

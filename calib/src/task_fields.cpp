@@ -55,7 +55,7 @@ const std::array<s::Field<O>, 19> kOutcome{{
 
 using L = StandInLaw;
 constexpr unsigned kLaw = s::kNoToml | s::kNoH5 | s::kNoCheck;  // StandInLaw::validate() checks
-const std::array<s::Field<L>, 18> kStandIn{{
+const std::array<s::Field<L>, 19> kStandIn{{
     {.group = "", .key = "reference_bond_pa", .unit = "Pa", .range = s::any(), .doc = "sigma_pb of the reference peak",
      .flags = kLaw, DEM_SCHEMA_MEMBER(L, reference_bond_pa)},
     {.group = "", .key = "reference_peak_pa", .unit = "Pa", .range = s::any(), .doc = "mean peak at the reference",
@@ -84,6 +84,8 @@ const std::array<s::Field<L>, 18> kStandIn{{
      .flags = kLaw, DEM_SCHEMA_MEMBER(L, reference_poisson)},
     {.group = "", .key = "poisson_ratio_exponent", .unit = "1", .range = s::any(), .doc = "d ln(nu) / d ln(kn / ks)",
      .flags = kLaw, DEM_SCHEMA_MEMBER(L, poisson_ratio_exponent)},
+    {.group = "", .key = "poisson_strength_exponent", .unit = "1", .range = s::any(),
+     .doc = "d ln(nu) / d ln(sigma_c / reference_bond_pa)", .flags = kLaw, DEM_SCHEMA_MEMBER(L, poisson_strength_exponent)},
     {.group = "", .key = "fail_below_pa", .unit = "Pa", .range = s::any(), .doc = "runs below this sigma_pb fail",
      .flags = kLaw, DEM_SCHEMA_MEMBER(L, fail_below_pa)},
     {.group = "", .key = "fail_genesis_seed", .unit = "1", .range = s::any(), .doc = "this seed's genesis fails (0: none)",

@@ -134,6 +134,36 @@ TEST(Properties, RecoversTheMicroParametersBehindStandInTargets) {
   EXPECT_EQ(r.evaluations[1].step, "prior Newton");
 }
 
+TEST(Properties, TheStagesRunAgainWhenTheStrengthStageMovesAnEarlierTarget) {
+  // A law whose nu follows the bond strength (poisson_strength_exponent < 0: cracking before the peak,
+  // as the flat joint): the stiffness stage sets nu at the start strength (sigma_c 30 MPa), the
+  // strength stage then lowers sigma_c to about 18 MPa, which moves nu by (18/30)^-0.3 - 1 = +17 %,
+  // beyond its 5 % tolerance. One round cannot converge; the second round of both stages does.
+  calib::LocalExecutor ex(2);
+  auto o = recovery_options(ex);
+  o.spec.standin.poisson_strength_exponent = -0.3;
+  o.targets = targets_of(o.spec, truth(), ex);
+  o.spec.material.bond.tensile_strength_pa = 30e6;
+  o.spec.material.bond.cohesion_pa = 30e6;
+  const auto r = calib::calibrate_properties(o, ex);
+  ASSERT_EQ(r.stages.size(), 4u);
+  EXPECT_EQ(r.stages[2].spec.name, "stiffness");
+  EXPECT_EQ(r.stages[3].spec.name, "strength");
+  // After the first round every stage met its own targets, but nu was out of tolerance.
+  EXPECT_TRUE(r.stages[0].converged);
+  EXPECT_TRUE(r.stages[1].converged);
+  const auto& after_first = r.evaluations[r.stages[1].best_evaluation];
+  EXPECT_GT(after_first.poisson_ratio / *o.targets.poisson_ratio - 1.0, o.targets.poisson_tolerance);
+  ASSERT_TRUE(r.converged);
+  for (auto p : {MacroProperty::YoungModulus, MacroProperty::PoissonRatio, MacroProperty::CompressiveStrength,
+                 MacroProperty::TensileStrength})
+    EXPECT_LE(std::fabs(r.rel_error(p)), o.targets.tolerance(p)) << calib::to_string(p);
+  // Without the coupling the same targets take one round (RecoversTheMicroParameters...: 2 stages).
+  o.spec.standin.poisson_strength_exponent = 0.0;
+  o.targets = targets_of(o.spec, truth(), ex);
+  EXPECT_EQ(calib::calibrate_properties(o, ex).stages.size(), 2u);
+}
+
 TEST(Properties, TheFittedJacobianIsTheLawsElasticities) {
   // From a far start the stiffness stage needs >= 3 evaluations, enough to fit the Jacobian.
   calib::LocalExecutor ex(2);

@@ -74,6 +74,10 @@ struct StandInLaw {
   double young_ratio_exponent = -0.25;       ///< d ln(E) / d ln(kn/ks)
   double reference_poisson = 0.16;           ///< Poisson's ratio at the reference kn/ks
   double poisson_ratio_exponent = 0.6;       ///< d ln(nu) / d ln(kn/ks)
+  /// d ln(nu) / d ln(sigma_c / reference_bond_pa): 0 for the parallel bond; negative models a material
+  /// whose bonds crack before the peak, so nu rises as the bonds weaken (the flat joint's +21.8 % nu in
+  /// its strength stage, docs/validation/flat_joint.md): a strength stage that moves nu.
+  double poisson_strength_exponent = 0.0;
   double fail_below_pa = 0.0;        ///< runs with sigma_pb below this report ok = false (failure tests)
   std::uint64_t fail_genesis_seed = 0;  ///< this packing seed's genesis fails (RunError); 0: none
   double delay_s = 0.0;              ///< sleep per run (interruption tests), >= 0
