@@ -3,7 +3,6 @@
 add_library(demcal_cli_commands STATIC
   output.cpp
   commands/simulate.cpp
-  commands/bending.cpp
   commands/estimator.cpp
   commands/discover.cpp
   commands/calibrate.cpp

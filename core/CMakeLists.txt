@@ -17,9 +17,7 @@ target_link_libraries(demcal_util PRIVATE demcal_warnings)
 add_library(demcal_io
   src/io/h5.cpp
   src/io/packing_io.cpp
-  src/io/uniaxial_h5.cpp
-  src/io/tension_tests_h5.cpp
-  src/io/bending_h5.cpp
+  src/io/record_h5.cpp
   src/io/xdmf.cpp
   src/io/schema_h5.cpp
 )
@@ -44,6 +42,7 @@ add_library(demcal_core
   src/schema/material_schema.cpp
   src/schema/genesis_schema.cpp
   src/schema/lab_schema.cpp
+  src/schema/simulate_schema.cpp
   src/schema/docs.cpp
 )
 # The virtual lab tests: every source in src/lab (a new test adds its files there, and its line to

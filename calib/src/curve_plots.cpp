@@ -10,55 +10,14 @@
 
 namespace calib {
 
-LabCurve uniaxial_curve(const dem::lab::UniaxialResult& r, std::string label) {
-  LabCurve c{std::move(label), {}, {}};
-  for (const auto& p : r.curve) {
-    c.x.push_back(100.0 * p.strain);
-    c.y.push_back(p.stress_pa / 1e6);
-  }
-  return c;
-}
-
-LabCurve load_curve(const std::vector<dem::lab::LoadPoint>& curve, std::string label) {
-  LabCurve c{std::move(label), {}, {}};
-  for (const auto& p : curve) {
-    c.x.push_back(p.displacement_m * 1e3);
-    c.y.push_back(p.stress_pa / 1e6);
-  }
-  return c;
-}
-
-LabCurve bending_curve(const dem::lab::BendingResult& r, std::string label) {
-  LabCurve c{std::move(label), {}, {}};
-  for (const auto& p : r.curve) {
-    c.x.push_back(p.deflection_m * 1e3);
-    c.y.push_back(p.force_n / 1e3);
-  }
-  return c;
-}
-
-void write_curve_plot(const std::filesystem::path& png, const std::string& title, CurveKind kind,
+void write_curve_plot(const std::filesystem::path& png, const std::string& title, dem::lab::LabTest test,
                       const std::vector<LabCurve>& curves, double target, const std::string& target_label) {
   dem::plot::Chart chart;
   chart.title = title;
-  switch (kind) {
-    case CurveKind::StressStrain:
-      chart.x.label = "axial strain [%]";
-      chart.y.label = "axial stress [MPa]";
-      break;
-    case CurveKind::Brazilian:
-      chart.x.label = "platen closure [mm]";
-      chart.y.label = "splitting stress 2F/(πDt) [MPa]";
-      break;
-    case CurveKind::Tension:
-      chart.x.label = "grip opening [mm]";
-      chart.y.label = "tensile stress F/A [MPa]";
-      break;
-    case CurveKind::LoadDeflection:
-      chart.x.label = "midspan deflection [mm]";
-      chart.y.label = "load [kN]";
-      break;
-  }
+  dem::lab::visit(test, [&]<class T>() {
+    chart.x.label = std::string(T::axes.x_label) + " [" + std::string(T::axes.x_unit) + "]";
+    chart.y.label = std::string(T::axes.y_label) + " [" + std::string(T::axes.y_unit) + "]";
+  });
   chart.x.min = 0.0;
   chart.y.min = 0.0;
   // One seed: no legend needed (the title names it); several: one colour each.
@@ -108,25 +67,25 @@ std::vector<std::filesystem::path> write_calibration_plots(const std::filesystem
   dem::plot::write_png(chart, written.back());
 
   std::vector<LabCurve> curves;
-  CurveKind kind = CurveKind::StressStrain;
+  dem::lab::LabTest test = dem::lab::LabTest::Uniaxial;
   for (std::size_t k = 0; k < r.best_runs.size(); ++k) {
     const UcsOutcome& o = r.best_runs[k];
     if (o.curve_x.empty()) continue;
-    kind = o.test == LabTest::Uniaxial ? CurveKind::StressStrain
-                                       : (o.test == LabTest::Brazilian ? CurveKind::Brazilian : CurveKind::Tension);
-    const double x_scale = o.test == LabTest::Uniaxial ? 100.0 : 1e3;  // strain in %, displacement in mm
+    test = o.test;
     LabCurve c{"seed " + std::to_string(k + 1), {}, {}};
-    for (std::size_t i = 0; i < o.curve_x.size(); ++i) {
-      c.x.push_back(x_scale * o.curve_x[i]);
-      c.y.push_back(o.curve_y[i] / 1e6);
-    }
+    dem::lab::visit(o.test, [&]<class T>() {  // SI to the axes' units
+      for (std::size_t i = 0; i < o.curve_x.size(); ++i) {
+        c.x.push_back(dem::schema::to_display(o.curve_x[i], T::axes.x_scale));
+        c.y.push_back(dem::schema::to_display(o.curve_y[i], T::axes.y_scale));
+      }
+    });
     curves.push_back(std::move(c));
   }
   if (!curves.empty()) {
     written.push_back(dir / "curves.png");
     char sigma[32];
     std::snprintf(sigma, sizeof sigma, "%.3f", r.pb_strength_pa / 1e6);
-    write_curve_plot(written.back(), r.mix + ": every seed at the best bond strength σpb = " + sigma + " MPa", kind,
+    write_curve_plot(written.back(), r.mix + ": every seed at the best bond strength σpb = " + sigma + " MPa", test,
                      curves, target, "target");
   }
   return written;

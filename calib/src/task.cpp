@@ -17,6 +17,7 @@
 #include "dem/file_lock.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/packing_io.hpp"
+#include "dem/lab/lab_tests.hpp"
 #include "dem/random.hpp"
 #include "dem/schema/json.hpp"
 #include "dem/schema/records.hpp"
@@ -246,14 +247,20 @@ void run_standin(const UcsTask& t, const dem::Packing& packing, UcsOutcome& out)
   const double strength = std::pow(b.tensile_strength_pa / law.reference_bond_pa, law.exponent);
   const double rho = b.cohesion_pa / b.tensile_strength_pa / law.reference_cohesion_ratio;
   const double kappa = b.stiffness_ratio / law.reference_stiffness_ratio;
-  if (t.test == LabTest::Uniaxial)
-    out.peak_stress_pa = law.reference_peak_pa * strength * std::pow(rho, law.cohesion_exponent) * f;
-  else
-    out.peak_stress_pa = law.reference_tensile_pa * strength * std::pow(rho, law.tensile_cohesion_exponent) * f;
-  if (t.test != LabTest::Brazilian)
-    out.young_modulus_pa = law.reference_young_pa * (b.effective_modulus_pa / law.reference_modulus_pa) *
-                           std::pow(kappa, law.young_ratio_exponent) * f;
-  if (t.test == LabTest::Uniaxial) out.poisson_ratio = law.reference_poisson * std::pow(kappa, law.poisson_ratio_exponent) * f;
+  // The compressive law for a test whose strength is compressive, else the tensile one; E and nu
+  // where the test's result has them.
+  dem::lab::visit(t.test, [&]<class T>() {
+    const auto results = T::result_fields();
+    if (T::compressive)
+      out.peak_stress_pa = law.reference_peak_pa * strength * std::pow(rho, law.cohesion_exponent) * f;
+    else
+      out.peak_stress_pa = law.reference_tensile_pa * strength * std::pow(rho, law.tensile_cohesion_exponent) * f;
+    if (dem::schema::find(results, "young_modulus_pa"))
+      out.young_modulus_pa = law.reference_young_pa * (b.effective_modulus_pa / law.reference_modulus_pa) *
+                             std::pow(kappa, law.young_ratio_exponent) * f;
+    if (dem::schema::find(results, "poisson_ratio"))
+      out.poisson_ratio = law.reference_poisson * std::pow(kappa, law.poisson_ratio_exponent) * f;
+  });
   out.ok = std::isfinite(out.peak_stress_pa) && out.peak_stress_pa > 0.0 && std::isfinite(out.young_modulus_pa);
   out.peak_found = out.ok;
   if (!out.ok) out.message = "stand-in: non-finite strength";
@@ -275,64 +282,35 @@ void copy_common(const Result& r, double strength_pa, UcsOutcome& out) {
 }
 
 /// Every k-th point of a curve (and the last), at most kOutcomeCurvePoints.
-template <class Curve, class X, class Y>
-void keep_curve(const Curve& curve, X x, Y y, UcsOutcome& out) {
-  const std::size_t n = curve.size();
+void keep_curve(const std::vector<double>& x, const std::vector<double>& y, UcsOutcome& out) {
+  const std::size_t n = std::min(x.size(), y.size());
   const std::size_t every = n > kOutcomeCurvePoints ? (n + kOutcomeCurvePoints - 2) / (kOutcomeCurvePoints - 1) : 1;
   for (std::size_t i = 0; i < n; i += every) {
-    out.curve_x.push_back(x(curve[i]));
-    out.curve_y.push_back(y(curve[i]));
+    out.curve_x.push_back(x[i]);
+    out.curve_y.push_back(y[i]);
   }
   if (n > 0 && (n - 1) % every != 0) {
-    out.curve_x.push_back(x(curve.back()));
-    out.curve_y.push_back(y(curve.back()));
+    out.curve_x.push_back(x[n - 1]);
+    out.curve_y.push_back(y[n - 1]);
   }
 }
 
-void run_dem_uniaxial(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
-  dem::lab::UniaxialOptions u = t.uniaxial;
-  u.threads = threads;
-  u.progress = nullptr;
-  u.keep_final_state = false;
-  const dem::lab::UniaxialResult r = dem::lab::run_uniaxial(packing, t.density_kg_m3, t.material, u);
-  copy_common(r, r.peak_stress_pa, out);
-  out.strain_at_peak = r.strain_at_peak;
-  out.young_modulus_pa = r.young_modulus_pa;
-  out.poisson_ratio = r.poisson_ratio;
-  keep_curve(r.curve, [](const auto& p) { return p.strain; }, [](const auto& p) { return p.stress_pa; }, out);
-}
-
-void run_dem_brazilian(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
-  dem::lab::BrazilianOptions o = t.brazilian;
+/// Runs the task's test T on the DEM and fills the outcome from its result, through its traits
+/// and result fields (dem/lab/lab_tests.hpp).
+template <class T>
+void run_dem(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
+  typename T::Options o = t.*T::member;
   o.threads = threads;
   o.progress = nullptr;
   o.keep_final_state = false;
-  const dem::lab::BrazilianResult r = dem::lab::run_brazilian(packing, t.density_kg_m3, t.material, o);
-  copy_common(r, r.tensile_strength_pa, out);
-  out.strain_at_peak = r.diameter_m > 0.0 ? r.displacement_at_peak_m / r.diameter_m : 0.0;
-  keep_curve(r.curve, [](const auto& p) { return p.displacement_m; }, [](const auto& p) { return p.stress_pa; }, out);
-}
-
-void run_dem_bending(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
-  dem::lab::BendingOptions o = t.bending;
-  o.threads = threads;
-  o.progress = nullptr;
-  o.keep_final_state = false;
-  const dem::lab::BendingResult r = dem::lab::run_bending(packing, t.density_kg_m3, t.material, o);
-  copy_common(r, r.flexural_strength_pa, out);
-  out.strain_at_peak = r.span_m > 0.0 ? 6.0 * r.height_m * r.deflection_at_peak_m / (r.span_m * r.span_m) : 0.0;
-}
-
-void run_dem_tension(const UcsTask& t, const dem::Packing& packing, int threads, UcsOutcome& out) {
-  dem::lab::DirectTensionOptions o = t.tension;
-  o.threads = threads;
-  o.progress = nullptr;
-  o.keep_final_state = false;
-  const dem::lab::DirectTensionResult r = dem::lab::run_direct_tension(packing, t.density_kg_m3, t.material, o);
-  copy_common(r, r.tensile_strength_pa, out);
-  out.strain_at_peak = r.strain_at_peak;
-  out.young_modulus_pa = r.young_modulus_pa;
-  keep_curve(r.curve, [](const auto& p) { return p.displacement_m; }, [](const auto& p) { return p.stress_pa; }, out);
+  const typename T::Result r = T::run(packing, t.density_kg_m3, t.material, o);
+  copy_common(r, dem::lab::strength_pa<T>(r), out);
+  out.strain_at_peak = T::nominal_strain_at_peak(r);
+  const auto results = T::result_fields();
+  if (dem::schema::find(results, "young_modulus_pa"))
+    out.young_modulus_pa = dem::lab::field_value(results, "young_modulus_pa", r);
+  if (dem::schema::find(results, "poisson_ratio")) out.poisson_ratio = dem::lab::field_value(results, "poisson_ratio", r);
+  if (T::axes.in_outcome) keep_curve(dem::lab::curve_column<T>(r, T::axes.x), dem::lab::curve_column<T>(r, T::axes.y), out);
 }
 
 }  // namespace
@@ -407,13 +385,14 @@ std::vector<UcsTask> seeded_tasks(const UcsTask& prototype, std::uint64_t first_
   for (std::size_t k = 0; k < count; ++k) {
     UcsTask t = prototype;
     t.genesis.seed = first_seed + k;
-    t.uniaxial.bond_seed = t.brazilian.bond_seed = t.tension.bond_seed = t.bending.bond_seed = first_seed + k;
-    t.genesis.threads = t.uniaxial.threads = t.brazilian.threads = t.tension.threads = t.bending.threads = 1;
-    t.bending.progress = nullptr;
+    t.genesis.threads = 1;
     t.genesis.progress = nullptr;
-    t.uniaxial.progress = nullptr;
-    t.brazilian.progress = nullptr;
-    t.tension.progress = nullptr;
+    dem::lab::for_each_test([&]<class T>() {
+      auto& o = t.*T::member;
+      o.bond_seed = first_seed + k;
+      o.threads = 1;
+      o.progress = nullptr;
+    });
     out.push_back(std::move(t));
   }
   return out;
@@ -443,12 +422,7 @@ UcsOutcome run_lab_task(const UcsTask& t, int threads) {
     if (t.backend == Backend::StandIn) {
       run_standin(t, found.packing, out);
     } else {
-      switch (t.test) {
-        case LabTest::Uniaxial: run_dem_uniaxial(t, found.packing, threads, out); break;
-        case LabTest::Brazilian: run_dem_brazilian(t, found.packing, threads, out); break;
-        case LabTest::DirectTension: run_dem_tension(t, found.packing, threads, out); break;
-        case LabTest::Bending: run_dem_bending(t, found.packing, threads, out); break;
-      }
+      dem::lab::visit(t.test, [&]<class T>() { run_dem<T>(t, found.packing, threads, out); });
     }
     out.ucs_seconds = seconds_since(t1);
     if (!found.warning.empty()) out.message += (out.message.empty() ? "" : "; ") + found.warning;
@@ -461,19 +435,20 @@ UcsOutcome run_lab_task(const UcsTask& t, int threads) {
 }
 
 std::string to_json(const UcsTask& t) {
-  return dump({{"mix", t.mix},
+  json j{{"mix", t.mix},
                {"fractions", fractions_json(t.fractions)},
                {"density_kg_m3", t.density_kg_m3},
                {"genesis", genesis_json(t.genesis)},
                {"material", material_json(t.material)},
                {"test", std::string(to_string(t.test))},
-               {"uniaxial", uniaxial_json(t.uniaxial)},
-               {"brazilian", options_json(dem::schema::brazilian_option_fields(), t.brazilian)},
-               {"tension", options_json(dem::schema::tension_option_fields(), t.tension)},
-               {"bending", options_json(dem::schema::bending_option_fields(), t.bending)},
                {"cache_dir", t.cache_dir.string()},
                {"backend", std::string(to_string(t.backend))},
-               {"standin", standin_json(t.standin)}});
+               {"standin", standin_json(t.standin)}};
+  // One object of options per lab test, named as in the registry ("uniaxial", "brazilian", ...).
+  dem::lab::for_each_test([&]<class T>() {
+    j[std::string(dem::lab::info(T::test).name)] = options_json(T::option_fields(), t.*T::member);
+  });
+  return dump(j);
 }
 
 UcsTask task_from_json(std::string_view text) {
@@ -486,11 +461,10 @@ UcsTask task_from_json(std::string_view text) {
     t.genesis = genesis_from(j.at("genesis"));
     t.material = material_from(j.at("material"));
     t.test = lab_test_from(j.at("test"));
-    t.uniaxial = options_from(dem::schema::uniaxial_option_fields(), j.at("uniaxial"), "task JSON uniaxial");
-    t.brazilian = options_from(dem::schema::brazilian_option_fields(), j.at("brazilian"), "task JSON brazilian");
-    t.tension = options_from(dem::schema::tension_option_fields(), j.at("tension"), "task JSON tension");
-    if (j.contains("bending"))  // absent in tasks written before it
-      t.bending = options_from(dem::schema::bending_option_fields(), j.at("bending"), "task JSON bending");
+    dem::lab::for_each_test([&]<class T>() {  // a test newer than the file: its defaults
+      const std::string name(dem::lab::info(T::test).name);
+      if (j.contains(name)) t.*T::member = options_from(T::option_fields(), j.at(name), ("task JSON " + name).c_str());
+    });
     t.cache_dir = j.at("cache_dir").get<std::string>();
     const auto b = parse_backend(j.at("backend").get<std::string>());
     if (!b) throw dem::InputError("task JSON: unknown backend");

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
-/// `demcal simulate`: genesis + one virtual lab test (uniaxial compression, Brazilian, direct
-/// tension) of one specimen of a bundled (or given) mix.
+/// `demcal simulate`: genesis + one virtual lab test of the registry (dem/lab/registry.hpp) on one
+/// specimen of a bundled (or given) mix. Written once for every test: the test's options come from
+/// its traits and its field tables (dem/lab/lab_tests.hpp), the flags set option fields by key, and
+/// the JSON, the table, the HDF5 record and the plot are generated from the field tables.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,17 +13,15 @@
 #include "../commands.hpp"
 #include "../output.hpp"
 #include "../validators.hpp"
-#include "bending.hpp"
 #include "bond_model_args.hpp"
+#include "calib/curve_plots.hpp"
 #include "dem/config.hpp"
 #include "dem/error.hpp"
-#include "calib/curve_plots.hpp"
 #include "dem/io/h5.hpp"
-#include "dem/io/tension_tests_h5.hpp"
-#include "dem/io/uniaxial_h5.hpp"
-#include "dem/lab/brazilian.hpp"
-#include "dem/lab/direct_tension.hpp"
+#include "dem/io/lab_h5.hpp"
+#include "dem/lab/lab_tests.hpp"
 #include "dem/lab/registry.hpp"
+#include "dem/schema/json.hpp"
 #include "dem/mix.hpp"
 #include "dem/resources.hpp"
 #include "dem/units.hpp"
@@ -34,7 +34,8 @@ struct SimulateFlags {
   std::string config, mix, data, resolution, shape, h5, packing_out;
   std::string plot;   ///< --plot FILE.png: the test's curve
   int snapshots = 0;  ///< --snapshots N: states over the test in the HDF5
-  std::string test = "uniaxial";  ///< uniaxial | bending3 | bending4 | brazilian | tension
+  std::string test = "uniaxial";  ///< a `--test` value of the registry (uniaxial | bending3 | ...)
+  std::vector<std::string> test_options;  ///< --test-option KEY=VALUE
   int measure_spheres = 0;        ///< measurement spheres across the mid-section (0 = none)
   double pb_strength_mpa = NAN, sdev_fraction = NAN, strain_rate = NAN, width_mm = NAN, height_mm = NAN;
   double depth_mm = NAN, void_diameter_mm = NAN, span_mm = NAN, roller_radius_mm = NAN, fibre_rate = NAN;
@@ -48,18 +49,6 @@ struct SimulateFlags {
   std::set<std::string> given;  ///< numeric flags present on the command line (NaN is a value, not "absent")
   [[nodiscard]] bool has(const char* flag) const { return given.count(flag) > 0; }
 };
-
-std::string scientific(double v, int digits) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*e", digits - 1, v);
-  return buf;
-}
-
-double positive_flag(double v, const char* flag) {
-  if (!std::isfinite(v) || !(v > 0.0))
-    throw dem::InputError(std::string(flag) + ": " + std::to_string(v) + " must be a finite number > 0");
-  return v;
-}
 
 // Prints progress to stderr at most about once a second.
 class Progress {
@@ -91,199 +80,241 @@ void emit_packing(const dem::Packing& p) {
   emit_array("radius_mm", std::move(r), {p.radius_m.size()});
 }
 
-void emit_uniaxial(const dem::lab::UniaxialResult& r) {
+// The run's curve columns (display units) and final positions (mm), for an embedding caller.
+template <class T>
+void emit_curve(const typename T::Result& r) {
   if (!capturing()) return;
-  std::vector<double> strain, stress, lateral, broken, xyz;
-  for (const auto& c : r.curve) {
-    strain.push_back(c.strain);
-    stress.push_back(c.stress_pa / 1e6);
-    lateral.push_back(c.lateral_strain);
-    broken.push_back(static_cast<double>(c.broken_tension + c.broken_shear));
+  const std::size_t n = r.curve.size();
+  for (const auto& f : T::curve_fields()) {
+    if (!f.numeric() || f.has(dem::schema::kNoH5)) continue;
+    std::vector<double> col;
+    col.reserve(n);
+    for (const auto& p : r.curve) col.push_back(dem::schema::as_double(dem::schema::display_value(f, p)));
+    emit_array(std::string(f.shown_key()), std::move(col), {n});
   }
-  const std::size_t n = strain.size();
-  emit_array("strain", std::move(strain), {n});
-  emit_array("stress_mpa", std::move(stress), {n});
-  emit_array("lateral_strain", std::move(lateral), {n});
+  std::vector<double> broken, xyz;
+  for (const auto& p : r.curve) broken.push_back(static_cast<double>(p.broken_tension + p.broken_shear));
   emit_array("broken_bonds", std::move(broken), {n});
   for (const auto& x : r.final_position_m) xyz.insert(xyz.end(), {x.x * 1e3, x.y * 1e3, x.z * 1e3});
   emit_array("final_position_mm", std::move(xyz), {r.final_position_m.size(), 3});
 }
 
-// The genesis and timing fields every test's JSON carries.
-void add_common_json(nlohmann::json& j, const dem::SimulationConfig& cfg, const dem::Packing& packing, double test_s,
-                     int threads, const SimulateFlags& f) {
-  j["resolution"] = std::string(dem::to_string(cfg.genesis.resolution));
-  j["porosity"] = packing.porosity;
-  j["cutoff_mm"] = packing.cutoff_m * 1e3;
-  j["size_scale"] = packing.size_scale;
-  j["genesis_steps"] = packing.steps;
-  j["genesis_seconds"] = packing.wall_seconds;
-  j["genesis_isotropic_stress_mpa"] = packing.isotropic_stress_pa / dem::units::kMPa;
-  j["genesis_unbalanced_force_ratio"] = packing.unbalanced_force_ratio;
-  j["test_seconds"] = test_s;
-  j["wall_seconds"] = test_s + packing.wall_seconds;
-  j["threads"] = threads;
-  j["seed"] = cfg.seed;
-  if (!f.h5.empty()) j["h5"] = f.h5;
+/// A flag that sets one option field of the test: its name, the field's key (display or SI) and the value.
+struct OptionFlag {
+  std::string flag, key, value;
+};
+
+/// The option flags given, for a test whose `--strain-rate-per-s` is `rate_key`.
+std::vector<OptionFlag> option_flags(const SimulateFlags& f, std::string_view rate_key) {
+  std::vector<OptionFlag> out;
+  const auto number = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  if (f.has("--strain-rate-per-s")) out.push_back({"--strain-rate-per-s", std::string(rate_key), number(f.strain_rate)});
+  if (f.has("--jaw-radius-ratio")) out.push_back({"--jaw-radius-ratio", "jaw_radius_ratio", number(f.jaw_radius_ratio)});
+  if (f.has("--span-mm")) out.push_back({"--span-mm", "span_mm", number(f.span_mm)});
+  if (f.has("--roller-radius-mm")) out.push_back({"--roller-radius-mm", "roller_radius_mm", number(f.roller_radius_mm)});
+  if (f.has("--fibre-strain-rate-per-s"))
+    out.push_back({"--fibre-strain-rate-per-s", "fibre_strain_rate_per_s", number(f.fibre_rate)});
+  for (const std::string& kv : f.test_options) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw dem::InputError("--test-option: '" + kv + "' is not KEY=VALUE (a key of the test's options)");
+    out.push_back({"--test-option " + kv.substr(0, eq), kv.substr(0, eq), kv.substr(eq + 1)});
+  }
+  return out;
 }
 
-int report_brazilian(const SimulateFlags& f, const dem::SimulationConfig& cfg, const dem::Mix& mix,
-                     const dem::Packing& packing, Progress& progress) {
-  dem::lab::BrazilianOptions o;
-  if (f.has("--strain-rate-per-s")) o.loading_rate_per_s = f.strain_rate;
-  if (f.has("--jaw-radius-ratio")) o.jaw_radius_ratio = f.jaw_radius_ratio;
-  o.stop_fraction = cfg.test.stop_fraction;
-  o.time_step_safety = cfg.test.time_step_safety;
+/// The option field of `table` named `key` (display key first, then SI key).
+template <class O>
+const dem::schema::Field<O>* option_field(dem::schema::Table<O> table, std::string_view key) {
+  for (const auto& f : table)
+    if (f.shown_key() == key) return &f;
+  return dem::schema::find(table, key);
+}
+
+/// "bending3|bending4": the `--test` values whose options have the field `key`.
+std::string tests_with_option(std::string_view key) {
+  std::string names;
+  dem::lab::for_each_test([&]<class T>() {
+    if (!option_field(T::option_fields(), key)) return;
+    for (const auto& v : dem::lab::info(T::test).variants) {
+      if (v.name.empty()) continue;
+      if (!names.empty()) names += '|';
+      names += v.name;
+    }
+  });
+  return names;
+}
+
+/// Sets the field `of.key` of `o` from the flag (value in the field's display unit), range checked.
+template <class O>
+void set_option(dem::schema::Table<O> table, const OptionFlag& of, std::string_view test_title, O& o) {
+  const auto* field = option_field(table, of.key);
+  if (!field || !field->set) {
+    const std::string others = tests_with_option(of.key);
+    throw dem::InputError(of.flag + ": '" + of.key + "' is no option of the " + std::string(test_title) + " test" +
+                          (others.empty() ? std::string() : " (it is one of --test " + others + ")"));
+  }
+  dem::schema::Value v;
+  if (field->type == dem::schema::Type::Text) {
+    v = of.value;
+  } else {
+    char* end = nullptr;
+    const double d = std::strtod(of.value.c_str(), &end);
+    if (of.value.empty() || *end != '\0')
+      throw dem::InputError(of.flag + ": '" + of.value + "' is not a number");
+    v = d * field->scale;  // display unit x scale = SI
+  }
+  if (std::string why = dem::schema::check(*field, v); !why.empty())
+    throw dem::InputError(of.flag + ": " + why);
+  if (!field->set(o, v))
+    throw dem::InputError(of.flag + ": '" + of.value + "' does not fit " + field->qualified() +
+                          (field->choices.empty() ? std::string() : " (one of " + std::string(field->choices) + ")"));
+}
+
+/// The options of test T for this run: its traits' defaults from the TOML [test] and the variant,
+/// the option flags, the run control; checked before any genesis.
+template <class T>
+typename T::Options test_options(const SimulateFlags& f, const dem::SimulationConfig& cfg, std::size_t variant) {
+  const auto& inf = dem::lab::info(T::test);
+  typename T::Options o = T::simulate_options(cfg.test, variant);
+  const auto flags = option_flags(f, T::rate_key);
+  for (const OptionFlag& of : flags) set_option(T::option_fields(), of, inf.title, o);
+  if constexpr (requires { o.validate(); }) {
+    if (const auto e = o.validate(); !e.empty()) {
+      std::string flag = "--test " + f.test;  // the flag whose field the problem names, else the test
+      for (const OptionFlag& of : flags) {
+        const auto* field = option_field(T::option_fields(), of.key);
+        if (field && e.front().find(field->key) != std::string::npos) flag = of.flag;
+      }
+      throw dem::InputError(flag + ": " + e.front());
+    }
+  }
+  if constexpr (requires { T::check_specimen(o, cfg.genesis.geometry); })
+    if (const std::string why = T::check_specimen(o, cfg.genesis.geometry); !why.empty())
+      throw dem::InputError("--test " + f.test + ": " + why);
   o.bond_seed = cfg.seed;
   o.threads = f.threads;
   o.measure_spheres = f.measure_spheres;
   o.snapshots = static_cast<std::size_t>(f.snapshots);
-  o.progress = [&](const dem::lab::LoadProgress& p) {
-    progress.line("[loading] closure " + fixed(p.displacement_m * 1e3, 4) + " mm  force " + fixed(p.force_n / 1e3, 3) +
-                  " kN  peak " + fixed(p.peak_force_n / 1e3, 3) + " kN  broken bonds " + std::to_string(p.broken));
+  return o;
+}
+
+/// Genesis of the specimen (and --packing-out).
+dem::Packing make_packing(const SimulateFlags& f, dem::SimulationConfig& cfg, const dem::Mix& mix, Progress& progress) {
+  cfg.genesis.seed = cfg.seed;
+  cfg.genesis.threads = f.threads;
+  cfg.genesis.contact = cfg.material.contact;
+  cfg.genesis.progress = [&](const std::string& stage, double frac) {
+    progress.line("[genesis] " + stage + " " + fixed(100.0 * frac, 0) + " %");
   };
-  const auto r = dem::lab::run_brazilian(packing, mix.density_kg_m3, cfg.material, o);
-  if (!r.ok) throw dem::RunError(r.message);
-  if (!r.peak_found) std::cerr << "warning: " << r.message << '\n';
-  if (!f.h5.empty())
-    dem::io::write_brazilian_h5(f.h5, {mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing, &cfg.material},
-                                o, r);
-  if (!f.plot.empty())
-    calib::write_curve_plot(f.plot, mix.name + ": Brazilian test (seed " + std::to_string(cfg.seed) + ")",
-                            calib::CurveKind::Brazilian, {calib::load_curve(r.curve, "")});
+  dem::Packing packing = dem::generate_packing(mix.fractions, cfg.genesis);
+  cfg.genesis.progress = nullptr;
+  emit_packing(packing);
+  if (!f.packing_out.empty()) {
+    std::string text = "# demcal packing: x_m y_m z_m radius_m; vessel " + std::to_string(packing.box_min_m.x) + " " +
+                       std::to_string(packing.box_min_m.y) + " " + std::to_string(packing.box_min_m.z) + " .. " +
+                       std::to_string(packing.box_max_m.x) + " " + std::to_string(packing.box_max_m.y) + " " +
+                       std::to_string(packing.box_max_m.z) + "\n";
+    char line[160];
+    for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
+      std::snprintf(line, sizeof(line), "%.17g %.17g %.17g %.17g\n", packing.position_m[i].x, packing.position_m[i].y,
+                    packing.position_m[i].z, packing.radius_m[i]);
+      text += line;
+    }
+    write_text_file(f.packing_out, text);
+  }
+  return packing;
+}
+
+/// A report value as table text: 6 significant digits, counts as they are, flags yes/no.
+std::string cell(const dem::schema::Value& v) {
+  if (const auto* d = std::get_if<double>(&v)) return dem::text::sig(*d, 6);
+  if (const auto* b = std::get_if<bool>(&v)) return *b ? "yes" : "no";
+  if (const auto* s = std::get_if<std::string>(&v)) return s->empty() ? "-" : *s;
+  return dem::schema::to_text(v);
+}
+
+/// Prints the report of a run: one JSON object (--json) or the table. Rows: the context, then the
+/// test's parameters, results, loading options and extra rows (dem/lab/lab_tests.hpp).
+template <class T>
+void print_report(const SimulateFlags& f, const std::vector<dem::lab::ReportRow>& rows, const typename T::Result& r,
+                  const dem::Packing& packing) {
   if (f.json) {
-    nlohmann::json j{{"test", "brazilian"},
-                     {"mix", mix.name},
-                     {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
-                     {"bond_model", std::string(dem::bond::to_string(cfg.material.bond_model))},
-                     {"tensile_strength_mpa", r.tensile_strength_pa / 1e6},
-                     {"peak_force_kn", r.peak_force_n / 1e3},
-                     {"displacement_at_peak_mm", r.displacement_at_peak_m * 1e3},
-                     {"platen_imbalance_at_peak", r.platen_imbalance_at_peak},
-                     {"peak_found", r.peak_found},
-                     {"break_distance_along_load", r.break_distance_along_load},
-                     {"diameter_mm", r.diameter_m * 1e3},
-                     {"thickness_mm", r.thickness_m * 1e3},
-                     {"loading_rate_per_s", o.loading_rate_per_s},
-                     {"jaw_radius_ratio", o.jaw_radius_ratio},
-                     {"particles", r.particles},
-                     {"bonds", r.bonds},
-                     {"bonds_broken_tension", r.broken_tension},
-                     {"bonds_broken_shear", r.broken_shear},
-                     {"steps", r.steps},
-                     {"relax_steps", r.relax_steps},
-                     {"dt_s", r.dt_s}};
-    add_common_json(j, cfg, packing, r.wall_seconds, r.threads, f);
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& row : rows) j[row.key] = dem::schema::value_json(row.value);
     if (!r.profile.spheres.empty()) {
-      j["profile"] = profile_json(r.profile, "loaded diameter (x through the centre, mid-thickness)");
-      const double cx = packing.box_min_m.x, cy = packing.box_min_m.y;
-      for (std::size_t k = 0; k < r.profile.spheres.size(); ++k) {
-        const auto& sp = r.profile.spheres[k];
-        const auto e = dem::lab::brazilian_elastic_stress_in_sphere(r.profile.load_n, r.diameter_m, r.thickness_m,
-                                                                    sp.centre_m.x - cx, sp.centre_m.y - cy, sp.radius_m);
-        j["profile"]["spheres"][k]["elastic_sxx_mpa"] = e.xx / 1e6;
-        j["profile"]["spheres"][k]["elastic_syy_mpa"] = e.yy / 1e6;
+      j["profile"] = profile_json(r.profile, T::profile_line.data());
+      if constexpr (requires { T::profile_columns(r, packing); }) {
+        const dem::lab::ProfileColumns extra = T::profile_columns(r, packing);
+        const std::size_t cols = extra.json_keys.size();
+        for (std::size_t k = 0; k < r.profile.spheres.size(); ++k)
+          for (std::size_t c = 0; c < cols; ++c)
+            if (!extra.json_keys[c].empty())
+              j["profile"]["spheres"][k][std::string(extra.json_keys[c])] = extra.values[k * cols + c] / 1e6;
       }
     }
+    if (!f.h5.empty()) j["h5"] = f.h5;
     print_json(j);
-    return 0;
+    return;
   }
   TextTable t;
-  t.header = {"quantity", "value"};
-  t.rows = {{"mix / test", mix.name + " / Brazilian"},
-            {"bond strength sigma_pb [MPa]", fixed(*cfg.pb_strength_pa / 1e6, 2)},
-            {"disc D x t [mm]", fixed(r.diameter_m * 1e3, 1) + " x " + fixed(r.thickness_m * 1e3, 1)},
-            {"particles / bonds", std::to_string(r.particles) + " / " + std::to_string(r.bonds)},
-            {"tensile strength 2F/(pi D t) [MPa]", fixed(r.tensile_strength_pa / 1e6, 3)},
-            {"peak force [kN] / closure at peak [mm]", fixed(r.peak_force_n / 1e3, 3) + " / " + fixed(r.displacement_at_peak_m * 1e3, 4)},
-            {"bonds broken tension / shear", std::to_string(r.broken_tension) + " / " + std::to_string(r.broken_shear)},
-            {"breaks: median |x - centre| / R (0 split, 1 platens)", fixed(r.break_distance_along_load, 2)},
-            {"platen force imbalance at peak [%]", fixed(100.0 * r.platen_imbalance_at_peak, 2) +
-                                                       (r.platen_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
-            {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
-                                                   scientific(r.dt_s, 3)},
-            {"wall time [s] (threads)", fixed(r.wall_seconds + packing.wall_seconds, 2) + " (" + std::to_string(r.threads) + ")"}};
-  for (std::size_t k = 0; k < r.profile.spheres.size(); ++k)
-    t.rows.push_back({"sphere x = " + fixed(r.profile.spheres[k].centre_m.x * 1e3, 1) + " mm: sxx / syy [MPa]",
-                      fixed(r.profile.stress[k].stress_pa(0, 0) / 1e6, 3) + " / " + fixed(r.profile.stress[k].stress_pa(1, 1) / 1e6, 3)});
+  t.header = {"quantity", "value", "unit"};
+  for (const auto& row : rows) t.rows.push_back({row.key, cell(row.value), row.unit});
+  for (std::size_t k = 0; k < r.profile.spheres.size(); ++k) {
+    const auto& c = r.profile.spheres[k].centre_m;
+    const auto& st = r.profile.stress[k].stress_pa;
+    t.rows.push_back({"sphere (" + fixed(c.x * 1e3, 1) + ", " + fixed(c.y * 1e3, 1) + ", " + fixed(c.z * 1e3, 1) +
+                          ") mm: sxx / syy / szz",
+                      fixed(st(0, 0) / 1e6, 3) + " / " + fixed(st(1, 1) / 1e6, 3) + " / " + fixed(st(2, 2) / 1e6, 3), "MPa"});
+  }
   std::cout << t.render();
   if (!f.h5.empty()) std::cout << "results: " << f.h5 << '\n';
-  return 0;
 }
 
-int report_tension(const SimulateFlags& f, const dem::SimulationConfig& cfg, const dem::Mix& mix, const dem::Packing& packing,
-                   Progress& progress) {
-  dem::lab::DirectTensionOptions o;
-  if (f.has("--strain-rate-per-s")) o.strain_rate_per_s = f.strain_rate;
-  o.stop_fraction = cfg.test.stop_fraction;
-  o.time_step_safety = cfg.test.time_step_safety;
-  o.bond_seed = cfg.seed;
-  o.threads = f.threads;
-  o.measure_spheres = f.measure_spheres;
-  o.snapshots = static_cast<std::size_t>(f.snapshots);
-  o.progress = [&](const dem::lab::LoadProgress& p) {
-    progress.line("[loading] opening " + fixed(p.displacement_m * 1e3, 4) + " mm  force " + fixed(p.force_n / 1e3, 3) +
-                  " kN  peak " + fixed(p.peak_force_n / 1e3, 3) + " kN  broken bonds " + std::to_string(p.broken));
-  };
-  const auto r = dem::lab::run_direct_tension(packing, mix.density_kg_m3, cfg.material, o);
+/// Options, genesis, the run, the HDF5 record, the plot and the report of test T.
+template <class T>
+int simulate_test(const SimulateFlags& f, dem::SimulationConfig& cfg, const dem::Mix& mix, std::size_t variant) {
+  typename T::Options o = test_options<T>(f, cfg, variant);
+  // Refuse a run the machine cannot hold before any work (figure in the message; --force skips).
+  dem::resources::require_fits(dem::resources::estimate_run(cfg.genesis), f.force, "simulate");
+  Progress progress(f.quiet);
+  const dem::Packing packing = make_packing(f, cfg, mix, progress);
+  o.progress = [&](const auto& p) { progress.line(T::progress_text(p)); };
+  const typename T::Result r = T::run(packing, mix.density_kg_m3, cfg.material, o);
   if (!r.ok) throw dem::RunError(r.message);
-  if (!r.peak_found || r.modulus_degenerate) std::cerr << "warning: " << r.message << '\n';
+  if (!r.message.empty()) std::cerr << "warning: " << r.message << '\n';
+  emit_curve<T>(r);
   if (!f.h5.empty())
-    dem::io::write_tension_h5(f.h5, {mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing, &cfg.material},
-                              o, r);
+    dem::io::write_lab_h5<T>(f.h5, {mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing, &cfg.material},
+                             o, r);
+  const auto& inf = dem::lab::info(T::test);
+  const std::string_view test = dem::lab::variant_name(T::test, variant);
   if (!f.plot.empty())
-    calib::write_curve_plot(f.plot, mix.name + ": direct tension test (seed " + std::to_string(cfg.seed) + ")",
-                            calib::CurveKind::Tension, {calib::load_curve(r.curve, "")});
-  if (f.json) {
-    nlohmann::json j{{"test", "tension"},
-                     {"mix", mix.name},
-                     {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
-                     {"bond_model", std::string(dem::bond::to_string(cfg.material.bond_model))},
-                     {"tensile_strength_mpa", r.tensile_strength_pa / 1e6},
-                     {"peak_force_kn", r.peak_force_n / 1e3},
-                     {"strain_at_peak", r.strain_at_peak},
-                     {"young_modulus_gpa", r.young_modulus_pa / 1e9},
-                     {"modulus_degenerate", r.modulus_degenerate},
-                     {"grip_imbalance_at_peak", r.grip_imbalance_at_peak},
-                     {"fracture_position", r.fracture_position},
-                     {"peak_found", r.peak_found},
-                     {"cross_section_mm2", r.cross_section_m2 * 1e6},
-                     {"gauge_length_mm", r.gauge_length_m * 1e3},
-                     {"grip_thickness_mm", r.grip_thickness_m * 1e3},
-                     {"strain_rate_per_s", o.strain_rate_per_s},
-                     {"particles", r.particles},
-                     {"bonds", r.bonds},
-                     {"bonds_broken_tension", r.broken_tension},
-                     {"bonds_broken_shear", r.broken_shear},
-                     {"steps", r.steps},
-                     {"relax_steps", r.relax_steps},
-                     {"dt_s", r.dt_s}};
-    add_common_json(j, cfg, packing, r.wall_seconds, r.threads, f);
-    if (!r.profile.spheres.empty()) j["profile"] = profile_json(r.profile, "x through the axis at mid-height");
-    print_json(j);
-    return 0;
+    calib::write_curve_plot(f.plot,
+                            mix.name + ": " + std::string(inf.title) + " (" +
+                                (test == inf.name ? std::string() : std::string(test) + ", ") + "seed " +
+                                std::to_string(cfg.seed) + ")",
+                            T::test, {calib::lab_curve<T>(r, "")});
+  const dem::schema::SimulateContext context{mix.name,
+                                             std::string(test),
+                                             *cfg.pb_strength_pa,
+                                             std::string(dem::bond::to_string(cfg.material.bond_model)),
+                                             &cfg.genesis,
+                                             &packing,
+                                             cfg.seed,
+                                             r.wall_seconds};
+  std::vector<dem::lab::ReportRow> rows;
+  dem::lab::append_rows(rows, dem::schema::simulate_context_fields(), context);
+  for (auto& row : dem::lab::report_rows<T>(o, r)) {
+    bool seen = false;
+    for (const auto& have : rows) seen = seen || have.key == row.key;
+    if (!seen) rows.push_back(std::move(row));
   }
-  TextTable t;
-  t.header = {"quantity", "value"};
-  t.rows = {{"mix / test", mix.name + " / direct tension"},
-            {"bond strength sigma_pb [MPa]", fixed(*cfg.pb_strength_pa / 1e6, 2)},
-            {"particles / bonds", std::to_string(r.particles) + " / " + std::to_string(r.bonds)},
-            {"gauge length / grip layers [mm]", fixed(r.gauge_length_m * 1e3, 1) + " / " + fixed(r.grip_thickness_m * 1e3, 1)},
-            {"tensile strength F/A [MPa]", fixed(r.tensile_strength_pa / 1e6, 3)},
-            {"peak force [kN] / strain at peak", fixed(r.peak_force_n / 1e3, 3) + " / " + scientific(r.strain_at_peak, 3)},
-            {"Young's modulus in tension [GPa]", fixed(r.young_modulus_pa / 1e9, 2)},
-            {"fracture position (0 bottom grip, 1 top)", fixed(r.fracture_position, 2)},
-            {"bonds broken tension / shear", std::to_string(r.broken_tension) + " / " + std::to_string(r.broken_shear)},
-            {"grip force imbalance at peak [%]", fixed(100.0 * r.grip_imbalance_at_peak, 2) +
-                                                     (r.grip_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
-            {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
-                                                   scientific(r.dt_s, 3)},
-            {"wall time [s] (threads)", fixed(r.wall_seconds + packing.wall_seconds, 2) + " (" + std::to_string(r.threads) + ")"}};
-  for (std::size_t k = 0; k < r.profile.spheres.size(); ++k)
-    t.rows.push_back({"sphere x = " + fixed(r.profile.spheres[k].centre_m.x * 1e3, 1) + " mm: szz [MPa]",
-                      fixed(r.profile.stress[k].stress_pa(2, 2) / 1e6, 3)});
-  std::cout << t.render();
-  if (!f.h5.empty()) std::cout << "results: " << f.h5 << '\n';
+  print_report<T>(f, rows, r, packing);
   return 0;
 }
 
@@ -327,42 +358,19 @@ int run_simulate(const SimulateFlags& f) {
   if ((f.has("--depth-mm") && geo.shape != dem::Shape::Prism && geo.shape != dem::Shape::HollowBlock) ||
       ((f.void_count != -1 || f.has("--void-diameter-mm")) && geo.shape != dem::Shape::HollowBlock))
     throw dem::InputError("--depth-mm needs --shape prism|hollow-block, --void-count/--void-diameter-mm need --shape hollow-block");
-  // The test (lab/registry.hpp); an unknown name is refused below, after the specimen checks.
+  // The test (lab/registry.hpp): the shapes it takes, its default shape and disc height.
   const auto variant = dem::lab::parse_variant(f.test);
-  const auto is = [&](dem::lab::LabTest t) { return variant && variant->test == t; };
-  if (is(dem::lab::LabTest::Brazilian)) {
-    // A disc: a genesis cylinder (axis z), thickness half the diameter unless --height-mm is given.
-    if (!f.shape.empty() && f.shape != "cylinder")
-      throw dem::InputError("--shape: the Brazilian test needs a cylinder (disc), not '" + f.shape + "'");
-    geo.shape = dem::Shape::Cylinder;
-    if (!f.has("--height-mm")) geo.height_m = 0.5 * geo.width_m;
-  }
-  if (is(dem::lab::LabTest::DirectTension) && !dem::lab::takes_shape(dem::lab::LabTest::DirectTension, geo.shape))
-    throw dem::InputError("--shape: the tension test needs a cube, prism or cylinder, not a hollow block");
-  if (auto e = geo.validate(); !e.empty()) throw dem::InputError("--shape " + std::string(dem::to_string(geo.shape)) + ": " + e.front());
-  if (f.has("--jaw-radius-ratio")) {
-    if (!is(dem::lab::LabTest::Brazilian)) throw dem::InputError("--jaw-radius-ratio needs --test brazilian");
-    dem::lab::BrazilianOptions probe;
-    probe.jaw_radius_ratio = f.jaw_radius_ratio;
-    if (const auto e = probe.validate(); !e.empty()) throw dem::InputError("--jaw-radius-ratio: " + e.front());
-  }
   if (!variant) throw dem::InputError("--test: '" + f.test + "' is not " + dem::lab::variant_names());
-  const bool bending = is(dem::lab::LabTest::Bending);
-  dem::lab::BendingOptions bend;
-  if (bending) {
-    if (!dem::lab::takes_shape(dem::lab::LabTest::Bending, geo.shape))
-      throw dem::InputError("--test " + f.test + ": needs --shape prism (beam along x: --width-mm length, --depth-mm b, --height-mm h)");
-    bend.layout = variant->variant == 0 ? dem::lab::BendingLayout::ThreePoint : dem::lab::BendingLayout::FourPoint;
-    if (f.has("--span-mm")) bend.span_m = dem::validate::in_range(f.span_mm, dem::validate::kLengthMm, "--span-mm") * dem::units::kMillimetre;
-    if (f.has("--roller-radius-mm")) bend.roller_radius_m = dem::validate::in_range(f.roller_radius_mm, dem::validate::kLengthMm, "--roller-radius-mm") * dem::units::kMillimetre;
-    if (f.has("--fibre-strain-rate-per-s")) bend.fibre_strain_rate_per_s = positive_flag(f.fibre_rate, "--fibre-strain-rate-per-s");
-    const double span = bend.span_m > 0.0 ? bend.span_m : 3.0 * geo.height_m;
-    if (span + 2.0 * bend.roller_radius_m > geo.width_m)
-      throw dem::InputError("--span-mm: span " + fixed(span * 1e3, 1) + " mm + 2 roller radii does not fit the beam length --width-mm " +
-                            fixed(geo.width_m * 1e3, 1) + " mm");
-  } else if (f.has("--span-mm") || f.has("--roller-radius-mm") || f.has("--fibre-strain-rate-per-s")) {
-    throw dem::InputError("--span-mm/--roller-radius-mm/--fibre-strain-rate-per-s need --test bending3|bending4");
-  }
+  const dem::lab::LabTestInfo& test = dem::lab::info(variant->test);
+  const std::string title(test.title);
+  if (!f.shape.empty() && !dem::lab::takes_shape(test.test, geo.shape))
+    throw dem::InputError("--shape: the " + title + " test takes " + dem::lab::shape_names(test.test) + ", not '" + f.shape + "'");
+  if (f.shape.empty() && test.default_shape) geo.shape = *test.default_shape;
+  if (test.default_height_ratio > 0.0 && !f.has("--height-mm")) geo.height_m = test.default_height_ratio * geo.width_m;
+  if (!dem::lab::takes_shape(test.test, geo.shape))
+    throw dem::InputError("--test " + f.test + ": the " + title + " test needs --shape " + dem::lab::shape_names(test.test) +
+                          ", not " + std::string(dem::to_string(geo.shape)));
+  if (auto e = geo.validate(); !e.empty()) throw dem::InputError("--shape " + std::string(dem::to_string(geo.shape)) + ": " + e.front());
   if (f.has("--target-particles")) cfg.genesis.target_particles = dem::validate::in_range(f.target_particles, dem::validate::kParticles, "--target-particles");
   if (f.has("--sdev-fraction")) {
     if (!std::isfinite(f.sdev_fraction) || f.sdev_fraction < 0.0)
@@ -370,7 +378,6 @@ int run_simulate(const SimulateFlags& f) {
     cfg.material.bond.tensile_sdev_fraction = cfg.material.bond.cohesion_sdev_fraction = f.sdev_fraction;
     cfg.material.flat_joint.tensile_sdev_fraction = cfg.material.flat_joint.cohesion_sdev_fraction = f.sdev_fraction;
   }
-  if (f.has("--strain-rate-per-s")) cfg.test.strain_rate_per_s = positive_flag(f.strain_rate, "--strain-rate-per-s");
   if (f.threads < 0) throw dem::InputError("--threads: must be >= 0");
   if (!f.bond_model.model.empty()) f.bond_model.apply(cfg.material);  // the model first: sigma_pb goes to it
   cfg.material = dem::with_bond_strength(cfg.material, *cfg.pb_strength_pa);
@@ -391,132 +398,14 @@ int run_simulate(const SimulateFlags& f) {
   if (!f.h5.empty()) dem::h5::AtomicPath probe(f.h5);  // fail early on an unwritable output
   if (!f.plot.empty()) dem::h5::AtomicPath probe(f.plot);
   if (!f.packing_out.empty()) dem::h5::AtomicPath probe(f.packing_out);
-
-  // Refuse a run the machine cannot hold before any work (figure in the message; --force skips).
-  dem::resources::require_fits(dem::resources::estimate_run(cfg.genesis), f.force, "simulate");
-  Progress progress(f.quiet);
-  cfg.genesis.seed = cfg.seed;
-  cfg.genesis.threads = f.threads;
-  cfg.genesis.contact = cfg.material.contact;
-  cfg.genesis.progress = [&](const std::string& stage, double frac) {
-    progress.line("[genesis] " + stage + " " + fixed(100.0 * frac, 0) + " %");
-  };
-  const dem::Packing packing = dem::generate_packing(mix.fractions, cfg.genesis);
-  emit_packing(packing);
-  if (!f.packing_out.empty()) {
-    std::string text = "# demcal packing: x_m y_m z_m radius_m; vessel " + std::to_string(packing.box_min_m.x) + " " +
-                       std::to_string(packing.box_min_m.y) + " " + std::to_string(packing.box_min_m.z) + " .. " +
-                       std::to_string(packing.box_max_m.x) + " " + std::to_string(packing.box_max_m.y) + " " +
-                       std::to_string(packing.box_max_m.z) + "\n";
-    char line[160];
-    for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
-      std::snprintf(line, sizeof(line), "%.17g %.17g %.17g %.17g\n", packing.position_m[i].x, packing.position_m[i].y,
-                    packing.position_m[i].z, packing.radius_m[i]);
-      text += line;
-    }
-    write_text_file(f.packing_out, text);
-  }
-  if (bending) {
-    BendingRun run{&mix, &cfg.genesis, &packing, &cfg.material, bend, *cfg.pb_strength_pa, cfg.seed, f.h5,
-                   f.command_line, f.json, [&](const std::string& line) { progress.line(line); }, f.plot};
-    run.options.bond_seed = cfg.seed;
-    run.options.threads = f.threads;
-    run.options.measure_spheres = f.measure_spheres;
-    run.options.snapshots = static_cast<std::size_t>(f.snapshots);
-    run.plot = f.plot;
-    return run_bending_command(run);
-  }
-  if (is(dem::lab::LabTest::Brazilian)) return report_brazilian(f, cfg, mix, packing, progress);
-  if (is(dem::lab::LabTest::DirectTension)) return report_tension(f, cfg, mix, packing, progress);
-  cfg.test.bond_seed = cfg.seed;
-  cfg.test.threads = f.threads;
-  cfg.test.measure_spheres = f.measure_spheres;
-  cfg.test.snapshots = static_cast<std::size_t>(f.snapshots);
-  cfg.test.progress = [&](const dem::lab::UniaxialProgress& p) {
-    progress.line("[loading] strain " + fixed(100.0 * p.strain, 4) + " %  stress " + fixed(p.stress_pa / 1e6, 2) +
-                  " MPa  peak " + fixed(p.peak_stress_pa / 1e6, 2) + " MPa  broken bonds " + std::to_string(p.broken));
-  };
-  const dem::lab::UniaxialResult r = dem::lab::run_uniaxial(packing, mix.density_kg_m3, cfg.material, cfg.test);
-  if (!r.ok) throw dem::RunError(r.message);
-  if (!r.peak_found || r.modulus_degenerate) std::cerr << "warning: " << r.message << '\n';
-  emit_uniaxial(r);
-  if (!f.h5.empty()) {
-    dem::io::UniaxialRecord rec{mix.name, f.command_line, cfg.seed, mix.density_kg_m3, &cfg.genesis, &packing,
-                                &cfg.material, &cfg.test, &r};
-    dem::io::write_uniaxial_h5(f.h5, rec);
-  }
-  if (!f.plot.empty())
-    calib::write_curve_plot(f.plot, mix.name + ": uniaxial compression (seed " + std::to_string(cfg.seed) + ")",
-                            calib::CurveKind::StressStrain, {calib::uniaxial_curve(r, "")});
-  const double total_s = r.wall_seconds + packing.wall_seconds;
-  if (f.json) {
-    nlohmann::json j{{"mix", mix.name},
-                     {"pb_strength_mpa", *cfg.pb_strength_pa / 1e6},
-                     {"bond_model", std::string(dem::bond::to_string(cfg.material.bond_model))},
-                     {"peak_stress_mpa", r.peak_stress_pa / 1e6},
-                     {"peak_stress_gross_mpa", r.peak_stress_gross_pa / 1e6},
-                     {"cross_section_mm2", r.cross_section_m2 * 1e6},
-                     {"gross_cross_section_mm2", r.gross_cross_section_m2 * 1e6},
-                     {"shape", std::string(dem::to_string(packing.geometry.shape))},
-                     {"strain_at_peak", r.strain_at_peak},
-                     {"young_modulus_gpa", r.young_modulus_pa / 1e9},
-                     {"modulus_degenerate", r.modulus_degenerate},
-                     {"poisson_ratio", r.poisson_ratio},
-                     {"peak_found", r.peak_found},
-                     {"platen_imbalance_at_peak", r.platen_imbalance_at_peak},
-                     {"particles", r.particles},
-                     {"bonds", r.bonds},
-                     {"bonds_broken_tension", r.broken_tension},
-                     {"bonds_broken_shear", r.broken_shear},
-                     {"steps", r.steps},
-                     {"relax_steps", r.relax_steps},
-                     {"genesis_steps", packing.steps},
-                     {"dt_s", r.dt_s},
-                     {"resolution", std::string(dem::to_string(cfg.genesis.resolution))},
-                     {"porosity", packing.porosity},
-                     {"cutoff_mm", packing.cutoff_m * 1e3},
-                     {"size_scale", packing.size_scale},
-                     {"genesis_seconds", packing.wall_seconds},
-                     {"genesis_isotropic_stress_mpa", packing.isotropic_stress_pa / dem::units::kMPa},
-                     {"genesis_unbalanced_force_ratio", packing.unbalanced_force_ratio},
-                     {"test_seconds", r.wall_seconds},
-                     {"wall_seconds", total_s},
-                     {"threads", r.threads},
-                     {"seed", cfg.seed}};
-    j["test"] = "uniaxial";
-    if (!r.profile.spheres.empty()) j["profile"] = profile_json(r.profile, "x through the centre at mid-height");
-    if (!f.h5.empty()) j["h5"] = f.h5;
-    print_json(j);
-    return 0;
-  }
-  TextTable t;
-  t.header = {"quantity", "value"};
-  t.rows = {{"mix", mix.name},
-            {"bond strength sigma_pb [MPa]", fixed(*cfg.pb_strength_pa / 1e6, 2)},
-            {"particles / bonds", std::to_string(r.particles) + " / " + std::to_string(r.bonds)},
-            {"porosity / cut-off [mm] / size scale", fixed(packing.porosity, 3) + " / " + fixed(packing.cutoff_m * 1e3, 2) +
-                                                         " / " + fixed(packing.size_scale, 3)},
-            {"peak stress = UCS [MPa] (net / gross area)",
-             fixed(r.peak_stress_pa / 1e6, 2) + " / " + fixed(r.peak_stress_gross_pa / 1e6, 2)},
-            {"strain at peak [%]", fixed(100.0 * r.strain_at_peak, 4)},
-            {"Young's modulus [GPa]", fixed(r.young_modulus_pa / 1e9, 2)},
-            {"Poisson's ratio [-]", fixed(r.poisson_ratio, 3)},
-            {"bonds broken tension / shear", std::to_string(r.broken_tension) + " / " + std::to_string(r.broken_shear)},
-            {"platen force imbalance at peak [%]", fixed(100.0 * r.platen_imbalance_at_peak, 2) +
-                                                       (r.platen_imbalance_at_peak < 0.02 ? " (quasi-static)" : " (dynamic!)")},
-            {"steps (genesis / test), dt [s]", std::to_string(packing.steps) + " / " + std::to_string(r.steps) + ", " +
-                                                   scientific(r.dt_s, 3)},
-            {"wall time [s] (threads)", fixed(total_s, 2) + " (" + std::to_string(r.threads) + ")"}};
-  std::cout << t.render();
-  if (!f.h5.empty()) std::cout << "results: " << f.h5 << '\n';
-  return 0;
+  return dem::lab::visit(test.test, [&]<class T>() { return simulate_test<T>(f, cfg, mix, variant->variant); });
 }
 
 }  // namespace
 
 void add_simulate_command(CLI::App& app, CommandContext& ctx) {
   auto flags = std::make_shared<SimulateFlags>();
-  CLI::App* sub = app.add_subcommand("simulate", "Genesis + a virtual lab test (uniaxial, Brazilian, tension) of one specimen");
+  CLI::App* sub = app.add_subcommand("simulate", "Genesis + a virtual lab test (" + dem::lab::variant_names(", ") + ") of one specimen");
   sub->add_option("--config", flags->config, "TOML configuration file (full control; flags override it)");
   sub->add_option("--mix", flags->mix, "mix name from the table, e.g. \"Gravel A\"");
   sub->add_option("--data", flags->data, "mix table CSV (default: datasets/no_fines_concrete.csv)");
@@ -539,9 +428,12 @@ void add_simulate_command(CLI::App& app, CommandContext& ctx) {
                   "bending: loading speed as extreme-fibre strain rate, v = rate L^2 / (6 h) (default 0.02)");
   sub->add_option("--strain-rate-per-s", flags->strain_rate,
                   "loading rate [1/s]: platen strain rate (uniaxial, default 0.5), closure / D (brazilian, default 0.05), "
-                  "grip opening / gauge length (tension, default 0.05)");
+                  "grip opening / gauge length (tension, default 0.05), extreme-fibre strain rate (bending, default 0.02)");
   sub->add_option("--jaw-radius-ratio", flags->jaw_radius_ratio,
                   "brazilian: 0 = flat platens (default); > 1 = curved ISRM jaws of this radius / disc radius (ISRM: 1.5)");
+  sub->add_option("--test-option", flags->test_options,
+                  "KEY=VALUE: any loading option of the test by its key (docs/hdf5_schema.md, /parameters; display "
+                  "unit: span_mm=450), repeatable");
   sub->add_option("--measure-spheres", flags->measure_spheres,
                   "measurement spheres across the mid-section: stress profile at the peak in the JSON/HDF5 (0 = none)");
   sub->add_option("--threads", flags->threads, "OpenMP threads (0 = all)")->check(threads_check());

@@ -11,7 +11,7 @@
 
 #include "dem/error.hpp"
 #include "dem/genesis.hpp"
-#include "dem/io/bending_h5.hpp"
+#include "dem/io/lab_h5.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/lab/bending.hpp"
 #include "dem/lab/uniaxial.hpp"
@@ -172,7 +172,8 @@ void hdf5_record_holds_the_summary_and_the_curve(const dem::lab::BendingResult* 
   const dem::GenesisOptions genesis;
   const dem::MaterialParams m = Bending::material(kSigma);
   const dem::lab::BendingOptions options;
-  dem::io::write_bending_h5(path, {"Light N", "test", 1, density_, &genesis, beam_, &m, &options, base_});
+  dem::io::write_lab_h5<dem::lab::BendingTraits>(path, {"Light N", "test", 1, density_, &genesis, beam_, &m}, options,
+                                                  *base_);
   {
     dem::h5::Handle f = dem::h5::open_file(path);
     EXPECT_EQ(dem::h5::read_attr_string(f.id(), "schema"), "demcal/bending/1");

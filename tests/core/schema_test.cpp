@@ -13,7 +13,7 @@
 #include "dem/config.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
-#include "dem/io/uniaxial_h5.hpp"
+#include "dem/io/lab_h5.hpp"
 #include "dem/schema/docs.hpp"
 #include "dem/schema/json.hpp"
 #include "dem/schema/records.hpp"
@@ -208,8 +208,8 @@ TEST(Schema, Hdf5RecordHasTheDocumentedAttributes) {
   r.curve[1].step = 20;
   const fs::path dir = demcal::test::temp_dir("schema_h5");
   const fs::path file = dir / "rec.h5";
-  dem::io::UniaxialRecord rec{"Gravel A", "demcal simulate --mix 'Gravel A' --seed 3", 3, 2000.0, &go, &p, &m, &o, &r};
-  dem::io::write_uniaxial_h5(file, rec);
+  dem::io::write_lab_h5<dem::lab::UniaxialTraits>(
+      file, {"Gravel A", "demcal simulate --mix 'Gravel A' --seed 3", 3, 2000.0, &go, &p, &m}, o, r);
   auto f = dem::h5::open_file(file);
   for (const char* a : {"schema", "demcal_version", "git_revision", "created_utc", "command_line"})
     EXPECT_TRUE(dem::h5::has_attr(f.id(), a)) << a;

@@ -1,17 +1,14 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Charts of lab-test curves (dem::plot): stress-strain of a uniaxial test, stress-displacement of
-/// the Brazilian and direct tension tests, load-deflection of bending; one series per run, so the
-/// curves of all seeds of a calibration share one chart. Units at the edge: MPa, %, mm, kN.
+/// Charts of lab-test curves (dem::plot): each test's curve as its traits' axes say (stress-strain of
+/// a uniaxial test, stress-displacement of the Brazilian and direct tension tests, load-deflection of
+/// bending); one series per run, so the curves of all seeds of a calibration share one chart.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "calib/calibrate.hpp"
-#include "dem/lab/bending.hpp"
-#include "dem/lab/brazilian.hpp"
-#include "dem/lab/direct_tension.hpp"
-#include "dem/lab/uniaxial.hpp"
+#include "dem/lab/lab_tests.hpp"
 
 namespace calib {
 
@@ -21,18 +18,16 @@ struct LabCurve {
   std::vector<double> x, y;
 };
 
-/// Axial strain [%] vs stress [MPa].
-[[nodiscard]] LabCurve uniaxial_curve(const dem::lab::UniaxialResult& r, std::string label);
-/// Displacement (platen closure or grip opening) [mm] vs the test's stress measure [MPa].
-[[nodiscard]] LabCurve load_curve(const std::vector<dem::lab::LoadPoint>& curve, std::string label);
-/// Midspan deflection [mm] vs load [kN].
-[[nodiscard]] LabCurve bending_curve(const dem::lab::BendingResult& r, std::string label);
+/// The curve of a run of test T (its traits' axes, dem/lab/test_traits.hpp), in the axes' display units.
+template <class T>
+[[nodiscard]] LabCurve lab_curve(const typename T::Result& r, std::string label) {
+  auto [x, y] = dem::lab::plot_curve<T>(r);
+  return {std::move(label), std::move(x), std::move(y)};
+}
 
-enum class CurveKind { StressStrain, Brazilian, Tension, LoadDeflection };
-
-/// Writes a chart of `curves` (axis labels from `kind`) to `png`, atomically (dem::plot). A
-/// reference line at `target` (in the y unit) when it is finite, labelled `target_label`.
-void write_curve_plot(const std::filesystem::path& png, const std::string& title, CurveKind kind,
+/// Writes a chart of `curves` (axis labels from the test's traits) to `png`, atomically (dem::plot).
+/// A reference line at `target` (in the y unit) when it is finite, labelled `target_label`.
+void write_curve_plot(const std::filesystem::path& png, const std::string& title, dem::lab::LabTest test,
                       const std::vector<LabCurve>& curves, double target = NAN, const std::string& target_label = {});
 
 /// `calibrate --plot-dir DIR`: DIR/convergence.png (mean simulated strength and the spread of the

@@ -21,11 +21,8 @@
 #include <vector>
 
 #include "dem/genesis.hpp"
-#include "dem/lab/bending.hpp"
-#include "dem/lab/brazilian.hpp"
-#include "dem/lab/direct_tension.hpp"
+#include "dem/lab/lab_options.hpp"
 #include "dem/lab/registry.hpp"
-#include "dem/lab/uniaxial.hpp"
 #include "dem/material.hpp"
 #include "dem/mix.hpp"
 
@@ -86,17 +83,15 @@ struct StandInLaw {
 /// reference_peak_pa = mix.fc_pa.
 [[nodiscard]] StandInLaw standin_for_mix(const dem::Mix& mix, double fallback_pb_pa);
 
-struct LabTask {
+/// The options of every test are the base (LabOptionsSet: `uniaxial`, `brazilian`, `tension`,
+/// `bending`, ...; dem/lab/lab_options.hpp); `test` says which one runs.
+struct LabTask : dem::lab::LabOptionsSet {
   std::string mix;                            ///< name (labels and cache file names)
   std::vector<dem::SieveFraction> fractions;  ///< grading
   double density_kg_m3 = 0.0;                 ///< measured bulk density
   dem::GenesisOptions genesis;                ///< seed = packing seed; `progress` must be empty
   dem::MaterialParams material;               ///< bond strength of this trial already set
-  LabTest test = LabTest::Uniaxial;           ///< which test runs (and which options below apply)
-  dem::lab::UniaxialOptions uniaxial;         ///< `progress` must be empty; `threads` is set by the executor
-  dem::lab::BrazilianOptions brazilian;       ///< LabTest::Brazilian (same rules)
-  dem::lab::DirectTensionOptions tension;     ///< LabTest::DirectTension (same rules)
-  dem::lab::BendingOptions bending;           ///< LabTest::Bending (same rules)
+  LabTest test = LabTest::Uniaxial;           ///< which test runs (and which options of the base apply)
   std::filesystem::path cache_dir;            ///< packing cache; empty: no cache (genesis every run)
   Backend backend = Backend::Dem;
   StandInLaw standin;                         ///< used when backend == StandIn

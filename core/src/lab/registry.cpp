@@ -50,4 +50,14 @@ std::string variant_names(std::string_view sep, bool with_descriptions) {
 
 bool takes_shape(LabTest t, Shape s) { return (info(t).shapes & shape_bit(s)) != 0; }
 
+std::string shape_names(LabTest t) {
+  std::string s;
+  for (const Shape shape : {Shape::Cube, Shape::Cylinder, Shape::Prism, Shape::HollowBlock}) {
+    if (!takes_shape(t, shape)) continue;
+    if (!s.empty()) s += '|';
+    s += to_string(shape);
+  }
+  return s;
+}
+
 }  // namespace dem::lab

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "dem/config.hpp"
+#include "dem/lab/lab_tests.hpp"
 #include "dem/schema/records.hpp"
 
 namespace dem::schema {
@@ -151,35 +152,26 @@ std::string hdf5_page() {
        "int64 0/1. The attribute and `/curve` tables below are generated from the field tables in\n"
        "core/src/schema/; the other datasets are listed by hand.\n";
   root_h5(o);
-  o << "\n## Lab records: `demcal/uniaxial/1`, `demcal/brazilian/1`, `demcal/tension/1`, `demcal/bending/1`\n";
+  // Every lab test of the registry by its traits (dem/lab/lab_tests.hpp).
+  std::string schemas;
+  lab::for_each_test([&]<class T>() { schemas += (schemas.empty() ? "`" : ", `") + std::string(T::schema) + "`"; });
+  o << "\n## Lab records: " << schemas << "\n";
   material_h5(o);
-  h5_header(o, "`/parameters`: uniaxial loading (`demcal/uniaxial/1`)");
-  h5_rows(o, uniaxial_option_fields());
-  h5_header(o, "`/parameters`: Brazilian loading (`demcal/brazilian/1`)");
-  h5_rows(o, brazilian_option_fields());
-  h5_header(o, "`/parameters`: direct tension loading (`demcal/tension/1`)");
-  h5_rows(o, tension_option_fields());
-  h5_header(o, "`/parameters`: bending loading (`demcal/bending/1`)");
-  h5_rows(o, bending_geometry_fields());
-  h5_rows(o, bending_option_fields());
+  lab::for_each_test([&]<class T>() {
+    h5_header(o, "`/parameters`: " + std::string(lab::info(T::test).title) + " loading (`" + std::string(T::schema) + "`)");
+    h5_rows(o, T::parameter_fields());
+    h5_rows(o, T::option_fields());
+  });
   h5_header(o, "`/genesis` (every lab record)");
   h5_rows(o, genesis_record_fields());
-  h5_header(o, "`/summary`: uniaxial");
-  h5_rows(o, uniaxial_result_fields());
-  h5_header(o, "`/summary`: Brazilian");
-  h5_rows(o, brazilian_result_fields());
-  h5_header(o, "`/summary`: direct tension");
-  h5_rows(o, tension_result_fields());
-  h5_header(o, "`/summary`: bending");
-  h5_rows(o, bending_result_fields());
-  d_header(o, "`/curve/` uniaxial (one row per sample)");
-  d_rows(o, uniaxial_curve_fields());
-  d_header(o, "`/curve/` Brazilian");
-  d_rows(o, brazilian_curve_fields());
-  d_header(o, "`/curve/` direct tension");
-  d_rows(o, tension_curve_fields());
-  d_header(o, "`/curve/` bending");
-  d_rows(o, bending_curve_fields());
+  lab::for_each_test([&]<class T>() {
+    h5_header(o, "`/summary`: " + std::string(lab::info(T::test).title));
+    h5_rows(o, T::result_fields());
+  });
+  lab::for_each_test([&]<class T>() {
+    d_header(o, "`/curve/` " + std::string(lab::info(T::test).title) + " (one row per sample)");
+    d_rows(o, T::curve_fields());
+  });
   o << "\n### Other datasets of the lab records\n\n| path | content |\n|---|---|\n"
        "| `/profile/` (with `--measure-spheres`) | attrs `load_n, time_s, step`; `centre_m (n x 3), radius_m, "
        "stress_pa (n x 9, row-major 3 x 3, tension positive), porosity, particles`; Brazilian also "

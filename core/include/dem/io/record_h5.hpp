@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Groups shared by the HDF5 records of the lab tests (uniaxial, bending): the material parameters
-/// as SI attributes, the genesis group, and the provenance attributes of the file root.
+/// Groups shared by the HDF5 records of the lab tests (dem/io/lab_h5.hpp): the material parameters
+/// as SI attributes, the genesis group, the provenance attributes of the file root, the stress
+/// profile, the breaks and the final state.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -11,6 +12,7 @@
 #include "dem/genesis.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/xdmf.hpp"
+#include "dem/lab/measurement.hpp"
 #include "dem/lab/snapshots.hpp"
 #include "dem/material.hpp"
 
@@ -24,6 +26,9 @@ void write_genesis_group(hid_t file, const GenesisOptions& options, const Packin
 /// bulk_density_kg_m3`.
 void write_provenance(hid_t file, const std::string& schema, const std::string& command_line, const std::string& mix,
                       std::uint64_t seed, double bulk_density_kg_m3);
+/// `/profile`: attrs load_n, time_s, step; datasets centre_m (n x 3), radius_m, stress_pa (n x 9,
+/// row-major, symmetric, tension positive), particles, porosity. Nothing is written for an empty profile.
+void write_profile_group(hid_t file, const lab::StressProfile& profile);
 /// `/breaks` (time_s, position_m, mode, bond), `/particles` (final position_m, velocity_mps, radius_m,
 /// displacement_m from the start of loading, broken_bonds), `/bonds` (ends n x 2, status) and, with
 /// snapshots, `/snapshots` (layout kSnapshotsLayout, docs/visualisation.md). Returns what the XDMF

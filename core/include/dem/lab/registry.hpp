@@ -44,6 +44,8 @@ struct LabTestInfo {
   /// The shape `simulate` gives the specimen when none is asked for (nullopt: the configuration's).
   std::optional<Shape> default_shape;
   std::array<LabTestVariant, 2> variants;  ///< `simulate --test` values (an empty name: no second)
+  /// `simulate` without --height-mm: height = this x width (the Brazilian disc: t = D/2); 0: the configuration's.
+  double default_height_ratio = 0.0;
 };
 
 /// Every lab test, one line each (in the order `simulate --help` lists them).
@@ -54,7 +56,7 @@ inline constexpr std::array<LabTestInfo, 4> kLabTests{{
      shape_bit(Shape::Prism), std::nullopt,
      {{{"bending3", ""}, {"bending4", "prism beam along x"}}}},
     {LabTest::Brazilian, "brazilian", "Brazilian test", "splitting tensile strength 2F / (pi D t)",
-     shape_bit(Shape::Cylinder), Shape::Cylinder, {{{"brazilian", "disc D x D/2 between platens"}, {}}}},
+     shape_bit(Shape::Cylinder), Shape::Cylinder, {{{"brazilian", "disc D x D/2 between platens"}, {}}}, 0.5},
     {LabTest::DirectTension, "tension", "direct tension", "tensile strength F / A",
      kAnyShape & ~shape_bit(Shape::HollowBlock), std::nullopt, {{{"tension", "pulled by grip layers"}, {}}}},
 }};
@@ -78,5 +80,7 @@ struct VariantRef {
 [[nodiscard]] std::string variant_names(std::string_view sep = "|", bool with_descriptions = false);
 /// True when the test takes a specimen of this shape.
 [[nodiscard]] bool takes_shape(LabTest t, Shape s);
+/// "cube|cylinder|prism": the shapes the test takes.
+[[nodiscard]] std::string shape_names(LabTest t);
 
 }  // namespace dem::lab

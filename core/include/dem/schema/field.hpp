@@ -99,6 +99,21 @@ struct Field {
 template <class R>
 using Table = std::span<const Field<R>>;
 
+/// A value in its display unit: si / scale, or si x (1 / scale) for a scale below 1 (so that mm is
+/// m x 1000 exactly, as the hand-written reports computed it).
+[[nodiscard]] inline double to_display(double si, double scale) {
+  if (scale == 1.0) return si;
+  return scale < 1.0 ? si * (1.0 / scale) : si / scale;
+}
+
+/// The field's value in its display unit (reals scaled; counts, flags and words as they are).
+template <class R>
+Value display_value(const Field<R>& f, const R& r) {
+  Value v = f.get(r);
+  if (const auto* d = std::get_if<double>(&v)) return to_display(*d, f.scale);
+  return v;
+}
+
 // ---- value conversion of the members (used by DEM_SCHEMA_MEMBER) ----
 
 template <class T>

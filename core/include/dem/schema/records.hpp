@@ -52,4 +52,18 @@ struct GenesisRecord {
 [[nodiscard]] Table<lab::LoadPoint> tension_curve_fields();    ///< sides: bottom_grip_force_n, top_grip_force_n
 [[nodiscard]] Table<lab::BendingPoint> bending_curve_fields();
 
+// The run a lab report describes (core/src/schema/simulate_schema.cpp): `demcal simulate`'s JSON and
+// table rows before the test's own (dem/lab/lab_tests.hpp, report_rows).
+struct SimulateContext {
+  std::string mix;
+  std::string test;        ///< the `--test` value ("bending3")
+  double pb_strength_pa = 0.0;
+  std::string bond_model;
+  const GenesisOptions* genesis = nullptr;
+  const Packing* packing = nullptr;
+  std::uint64_t seed = 0;
+  double test_seconds = 0.0;  ///< the test alone (wall_seconds adds the genesis)
+};
+[[nodiscard]] Table<SimulateContext> simulate_context_fields();
+
 }  // namespace dem::schema

@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "dem/io/uniaxial_h5.hpp"
+// The groups every lab record shares (dem/io/record_h5.hpp); the record itself: dem/io/lab_h5.hpp.
+#include "dem/io/record_h5.hpp"
 
 #include "dem/io/h5.hpp"
-#include "dem/io/record_h5.hpp"
 #include "dem/io/schema_h5.hpp"
-#include "dem/io/tension_tests_h5.hpp"
 #include "dem/schema/records.hpp"
 
 namespace dem::io {
@@ -144,33 +143,29 @@ XdmfLayout write_breaks_and_state(hid_t f, const std::vector<BreakEvent>& breaks
   return layout;
 }
 
-void write_uniaxial_h5(const std::filesystem::path& path, const UniaxialRecord& rec) {
-  const auto& r = *rec.result;
-  h5::AtomicPath out(path);
-  XdmfLayout layout;
-  {
-    h5::Handle f = h5::create_file(out.tmp());
-    write_provenance(f.id(), kUniaxialSchema, rec.command_line, rec.mix, rec.seed, rec.bulk_density_kg_m3);
-
-    h5::Handle par = h5::create_group(f.id(), "parameters");
-    write_material_attrs(par.id(), *rec.material);
-    write_attrs(par.id(), schema::uniaxial_option_fields(), *rec.options);
-
-    write_genesis_group(f.id(), *rec.genesis, *rec.packing);
-
-    h5::Handle sum = h5::create_group(f.id(), "summary");
-    write_attrs(sum.id(), schema::uniaxial_result_fields(), r);
-
-    h5::Handle cur = h5::create_group(f.id(), "curve");
-    write_columns(cur.id(), schema::uniaxial_curve_fields(), std::span<const lab::CurvePoint>(r.curve));
-
-    write_profile_group(f.id(), r.profile);  // with --measure-spheres only
-    layout = write_breaks_and_state(f.id(), r.breaks, r.final_position_m, r.final_velocity_mps, r.radius_m,
-                                    r.bond_ends, r.bond_status, r.states);
-    h5::flush_file(f, out.tmp());
+void write_profile_group(hid_t f, const lab::StressProfile& p) {
+  if (p.spheres.empty()) return;
+  h5::Handle g = h5::create_group(f, "profile");
+  h5::write_attr(g.id(), "load_n", p.load_n);
+  h5::write_attr(g.id(), "time_s", p.time_s);
+  h5::write_attr(g.id(), "step", static_cast<std::int64_t>(p.step));
+  const std::size_t n = p.spheres.size();
+  std::vector<double> centre, radius, stress, porosity;
+  std::vector<std::int64_t> particles;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& s = p.spheres[k];
+    centre.insert(centre.end(), {s.centre_m.x, s.centre_m.y, s.centre_m.z});
+    radius.push_back(s.radius_m);
+    const auto& m = p.stress[k];
+    stress.insert(stress.end(), m.stress_pa.v.begin(), m.stress_pa.v.end());
+    porosity.push_back(m.porosity);
+    particles.push_back(static_cast<std::int64_t>(m.particles));
   }
-  out.commit();
-  write_xdmf(path, layout);
+  h5::write_matrix(g.id(), "centre_m", centre, n, 3, "m");
+  h5::write_vector(g.id(), "radius_m", radius, "m");
+  h5::write_matrix(g.id(), "stress_pa", stress, n, 9, "Pa (row-major 3x3, tension positive)");
+  h5::write_vector(g.id(), "porosity", porosity, "1");
+  h5::write_vector(g.id(), "particles", particles, "1");
 }
 
 }  // namespace dem::io
