@@ -16,6 +16,7 @@ add_library(demcal_calib
   src/curve_plots.cpp
   src/properties.cpp
   src/properties_h5.cpp
+  src/properties_report.cpp
   src/validate.cpp
   src/study/parameter.cpp
   src/study/runs.cpp

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 /// `demcal calibrate-properties`: several micro-parameters to several macro-properties (stiffness
-/// first, strength second; calib/properties.hpp). Progress per evaluation on stderr; a table, or one
-/// JSON object with --json, on stdout; an HDF5 record with --h5.
+/// first, strength second; calib/properties.hpp). Progress per evaluation on stderr; the report
+/// (calib/properties_report.hpp: a table, or one JSON object with --json) on stdout; an HDF5 record
+/// with --h5.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "bond_model_args.hpp"
 #include "calib/executor.hpp"
 #include "calib/properties.hpp"
+#include "calib/properties_report.hpp"
 #include "executor_args.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
@@ -30,7 +32,6 @@ namespace {
 
 using dem::units::kGPa;
 using dem::units::kMPa;
-using nlohmann::json;
 
 struct PropertyArgs {
   std::string mix, csv, h5, backend = "dem", resolution = "coarse", tensile_test = "tension", start_strength = "estimator";
@@ -49,35 +50,10 @@ struct PropertyArgs {
   BondModelArgs bond_model;
 };
 
-json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-// Signed relative error: "+1.23 %", "n/a" for NaN.
-constexpr PercentStyle kSignedPct{2, "n/a", true, false, " %"};
-
-// Display value of a property / parameter: GPa for moduli, MPa for strengths, plain for ratios.
-std::string show(calib::MacroProperty p, double v) {
-  if (!std::isfinite(v)) return "n/a";
-  switch (p) {
-    case calib::MacroProperty::YoungModulus: return fixed(v / kGPa, 2) + " GPa";
-    case calib::MacroProperty::PoissonRatio: return fixed(v, 3);
-    default: return fixed(v / kMPa, 3) + " MPa";
-  }
-}
-std::string show(calib::CalibratedParameter p, double v) {
-  switch (p) {
-    case calib::CalibratedParameter::Modulus: return fixed(v / kGPa, 2) + " GPa";
-    case calib::CalibratedParameter::StiffnessRatio: return fixed(v, 3);
-    default: return fixed(v / kMPa, 3) + " MPa";
-  }
-}
-
 double positive(double v, const char* flag) {
   if (!(std::isfinite(v) && v > 0.0)) throw dem::InputError(std::string(flag) + " " + std::to_string(v) + ": must be > 0");
   return v;
 }
-
-constexpr calib::MacroProperty kAll[] = {calib::MacroProperty::YoungModulus, calib::MacroProperty::PoissonRatio,
-                                         calib::MacroProperty::CompressiveStrength, calib::MacroProperty::TensileStrength};
 
 int run(const PropertyArgs& a, CLI::App* cmd, calib::Executor& executor) {
   const dem::MixTable table = dem::load_mix_table(a.csv.empty() ? dem::bundled_mix_table() : std::filesystem::path(a.csv));
@@ -154,90 +130,24 @@ int run(const PropertyArgs& a, CLI::App* cmd, calib::Executor& executor) {
     std::lock_guard lock(err);
     std::cerr << "[" << mix.name << "] " << st.name << " evaluation " << e.index << " (" << e.step << "):";
     for (std::size_t j = 0; j < st.parameters.size(); ++j)
-      std::cerr << " " << calib::to_string(st.parameters[j]) << " " << show(st.parameters[j], e.parameters[j]);
+      std::cerr << " " << calib::to_string(st.parameters[j]) << " " << calib::show(st.parameters[j], e.parameters[j]);
     std::cerr << " ->";
     for (std::size_t i = 0; i < st.properties.size(); ++i)
-      std::cerr << " " << calib::to_string(st.properties[i]) << " " << show(st.properties[i], e.value(st.properties[i])) << " ("
-                << pct(e.rel_errors[i], kSignedPct) << ")";
+      std::cerr << " " << calib::to_string(st.properties[i]) << " " << calib::show(st.properties[i], e.value(st.properties[i])) << " ("
+                << pct(e.rel_errors[i], calib::kSignedPercent) << ")";
     std::cerr << ", " << e.ok_runs << "/" << e.runs << " runs ok, " << fixed(e.wall_seconds, 1) << " s"
               << (e.within_tolerance ? "  within tolerance" : "") << std::endl;
   };
   const calib::PropertyCalibrationResult r = calib::calibrate_properties(o, executor);
   if (!a.h5.empty()) calib::write_properties_h5(a.h5, r, a.command_line);
 
-  if (a.json) {
-    json stages = json::array();
-    for (const auto& st : r.stages) {
-      json params = json::array(), props = json::array();
-      for (auto p : st.spec.parameters) params.push_back(std::string(calib::to_string(p)));
-      for (auto p : st.spec.properties) props.push_back(std::string(calib::to_string(p)));
-      json jac = json::array();
-      for (double v : st.jacobian) jac.push_back(v);
-      stages.push_back({{"name", st.spec.name}, {"parameters", params}, {"properties", props}, {"converged", st.converged},
-                        {"status", st.status}, {"evaluations", st.evaluations}, {"runs", st.runs},
-                        {"wall_seconds", st.wall_seconds}, {"start_si", st.start}, {"best_si", st.best},
-                        {"jacobian", jac}, {"jacobian_condition", jnum(st.jacobian_condition)}});
-    }
-    json evals = json::array();
-    for (const auto& e : r.evaluations)
-      evals.push_back({{"stage", r.stages[e.stage].spec.name}, {"index", e.index}, {"step", e.step},
-                       {"modulus_gpa", calib::get_parameter(e.material, calib::CalibratedParameter::Modulus) / kGPa},
-                       {"stiffness_ratio", calib::get_parameter(e.material, calib::CalibratedParameter::StiffnessRatio)},
-                       {"tensile_strength_mpa", calib::get_parameter(e.material, calib::CalibratedParameter::TensileStrength) / kMPa},
-                       {"cohesion_mpa", calib::get_parameter(e.material, calib::CalibratedParameter::Cohesion) / kMPa},
-                       {"young_modulus_gpa", jnum(e.young_modulus_pa / kGPa)}, {"poisson_ratio", jnum(e.poisson_ratio)},
-                       {"ucs_mpa", jnum(e.ucs_pa / kMPa)}, {"tensile_mpa", jnum(e.tensile_pa / kMPa)},
-                       {"runs", e.runs}, {"ok_runs", e.ok_runs}, {"within_tolerance", e.within_tolerance},
-                       {"wall_seconds", e.wall_seconds}, {"messages", e.messages}});
-    json targets = json::object();
-    for (auto p : kAll)
-      if (auto v = r.targets.value(p))
-        targets[std::string(calib::to_string(p))] = {{"target_si", *v}, {"simulated_si", jnum(r.value(p))},
-                                                     {"rel_error", jnum(r.rel_error(p))}, {"tolerance", r.targets.tolerance(p)}};
-    const auto param = [&](calib::CalibratedParameter p) { return calib::get_parameter(r.material, p); };
-    print_json({{"mix", r.mix},
-                {"converged", r.converged},
-                {"tensile_test", a.tensile_test},
-                {"seeds", s.seeds},
-                {"resolution", given("--particles") ? std::to_string(static_cast<long long>(a.particles)) + " particles" : a.resolution},
-                {"backend", a.backend},
-                {"targets", targets},
-                {"bond_model", std::string(dem::bond::to_string(r.material.bond_model))},
-                {"modulus_gpa", param(calib::CalibratedParameter::Modulus) / kGPa},
-                {"stiffness_ratio", param(calib::CalibratedParameter::StiffnessRatio)},
-                {"tensile_strength_mpa", param(calib::CalibratedParameter::TensileStrength) / kMPa},
-                {"cohesion_mpa", param(calib::CalibratedParameter::Cohesion) / kMPa},
-                {"young_modulus_gpa", jnum(r.young_modulus_pa / kGPa)},
-                {"poisson_ratio", jnum(r.poisson_ratio)},
-                {"ucs_mpa", jnum(r.ucs_pa / kMPa)},
-                {"tensile_mpa", jnum(r.tensile_pa / kMPa)},
-                {"total_evaluations", r.total_evaluations},
-                {"total_runs", r.total_runs},
-                {"failed_runs", r.failed_runs},
-                {"wall_seconds", r.wall_seconds},
-                {"h5", a.h5},
-                {"stages", stages},
-                {"evaluations", evals}});
-  } else {
-    TextTable st{{"stage", "parameters", "evaluations", "runs", "status", "wall s", "Jacobian cond."}, {}};
-    for (const auto& x : r.stages) {
-      std::string params;
-      for (std::size_t j = 0; j < x.spec.parameters.size(); ++j)
-        params += (j ? ", " : "") + std::string(calib::to_string(x.spec.parameters[j])) + " " +
-                  show(x.spec.parameters[j], x.start[j]) + " -> " + show(x.spec.parameters[j], x.best[j]);
-      st.rows.push_back({x.spec.name, params, std::to_string(x.evaluations), std::to_string(x.runs), x.status,
-                         fixed(x.wall_seconds, 1), std::isfinite(x.jacobian_condition) ? fixed(x.jacobian_condition, 2) : "n/a"});
-    }
-    TextTable pt{{"property", "target", "simulated", "error", "tolerance"}, {}};
-    for (auto p : kAll)
-      if (auto v = r.targets.value(p))
-        pt.rows.push_back({std::string(calib::to_string(p)), show(p, *v), show(p, r.value(p)), pct(r.rel_error(p), kSignedPct),
-                           fixed(100.0 * r.targets.tolerance(p), 1) + " %"});
-    std::cout << r.mix << ": " << (r.converged ? "converged" : "NOT converged") << " after " << r.total_evaluations
-              << " evaluations (" << r.total_runs << " runs, " << r.failed_runs << " failed), " << fixed(r.wall_seconds, 1)
-              << " s\n"
-              << st.render() << pt.render();
-  }
+  if (a.json)
+    print_json(calib::properties_report_json(
+        r, {a.tensile_test, s.seeds,
+            given("--particles") ? std::to_string(static_cast<long long>(a.particles)) + " particles" : a.resolution,
+            a.backend, a.h5}));
+  else
+    std::cout << calib::properties_report_text(r);
   return r.converged ? 0 : 3;
 }
 
