@@ -21,7 +21,8 @@ TEST(LabCli, BrazilianJsonHdf5AndStressProfile) {
   const fs::path h5 = dir / "braz.h5";
   fs::remove(h5);
   const auto r = demcal("simulate --mix 'Light N' --pb-strength-mpa 10 --test brazilian --width-mm 50 --target-particles 300 "
-                        "--strain-rate-per-s 1 --measure-spheres 3 --quiet --threads 1 --json --h5 '" + h5.string() + "'");
+                        "--strain-rate-per-s 1 --test-option platen_friction=0.45 --measure-spheres 3 --quiet --threads 1 --json --h5 '" +
+                        h5.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["test"], "brazilian");
@@ -36,6 +37,11 @@ TEST(LabCli, BrazilianJsonHdf5AndStressProfile) {
   EXPECT_EQ(dem::h5::read_attr_string(f.id(), "schema"), "demcal/brazilian/1");
   auto summary = dem::h5::open_group(f.id(), "summary");
   EXPECT_DOUBLE_EQ(dem::h5::read_attr_double(summary.id(), "tensile_strength_pa") / 1e6, j["tensile_strength_mpa"].get<double>());
+  // --test-option sets the option field by its key: in the JSON, and in /parameters as the run used it.
+  EXPECT_EQ(j["platen_friction"].get<double>(), 0.45);
+  EXPECT_EQ(j["loading_rate_per_s"].get<double>(), 1.0);  // --strain-rate-per-s is the Brazilian's loading rate
+  auto parameters = dem::h5::open_group(f.id(), "parameters");
+  EXPECT_EQ(dem::h5::read_attr_double(parameters.id(), "platen_friction"), 0.45);
   auto curve = dem::h5::open_group(f.id(), "curve");
   EXPECT_GT(dem::h5::read_vector(curve.id(), "force_n").size(), 10u);
   auto profile = dem::h5::open_group(f.id(), "profile");
@@ -84,7 +90,14 @@ TEST(LabCli, UnknownTestWrongShapeAndBadSphereCountAreRefused) {
   EXPECT_NE(d.err.find("--jaw-radius-ratio"), std::string::npos) << d.err;
   const auto e = demcal("simulate --test uniaxial --jaw-radius-ratio 1.5" + base);  // jaws are a Brazilian option
   EXPECT_EQ(e.exit_code, 2);
-  for (const auto* run : {&a, &b, &c, &d, &e}) EXPECT_LT(run->seconds, 5.0);  // refused before the genesis
+  // --test-option: a key of another test names that test; a value outside the field's range is refused.
+  const auto g = demcal("simulate --test uniaxial --test-option platen_friction=0.3" + base);
+  EXPECT_EQ(g.exit_code, 2);
+  EXPECT_NE(g.err.find("--test brazilian"), std::string::npos) << g.err;
+  const auto h = demcal("simulate --test brazilian --test-option platen_friction=20" + base);
+  EXPECT_EQ(h.exit_code, 2);
+  EXPECT_NE(h.err.find("outside [0, 10]"), std::string::npos) << h.err;
+  for (const auto* run : {&a, &b, &c, &d, &e, &g, &h}) EXPECT_LT(run->seconds, 5.0);  // refused before the genesis
 }
 
 }  // namespace
