@@ -57,6 +57,8 @@ void h5_rows(std::ostringstream& o, Table<R> table, std::string_view note = {}) 
     std::string type = f.type == Type::Real ? "float64" : f.type == Type::Text ? "string" : "int64";
     o << "| `" << f.h5_attr() << "` | " << type << " | " << unit_cell(f.unit) << " | " << f.doc;
     if (f.present) o << " (only where it applies)";
+    if (!f.display_key.empty() && f.has(kNoToml))  // a result: its key in `simulate --json` and the table
+      o << " (shown as `" << f.display_key << "`" << (f.display_unit.empty() ? "" : ", " + std::string(f.display_unit)) << ")";
     if (!note.empty()) o << " " << note;
     o << " |\n";
   }

@@ -45,10 +45,7 @@ struct BrazilianTraits {
   }
   /// Its own loading rate and limits; the stop fraction and time-step safety of the TOML [test].
   static Options simulate_options(const UniaxialOptions& test_section, std::size_t /*variant*/) {
-    Options o;
-    o.stop_fraction = test_section.stop_fraction;
-    o.time_step_safety = test_section.time_step_safety;
-    return o;
+    return with_stop_rule_of<Options>(test_section);
   }
   /// The elastic closed form the profile is compared with, averaged over each sphere, same load.
   static ProfileColumns profile_columns(const Result& r, const Packing& packing) {

@@ -17,4 +17,14 @@ struct LabOptionsSet {
   BendingOptions bending;           ///< LabTest::Bending (same rules)
 };
 
+/// A test's default options with the stop fraction and time-step safety of the TOML [test] (the
+/// uniaxial options): what `simulate` starts the Brazilian and tension tests from.
+template <class O>
+O with_stop_rule_of(const UniaxialOptions& test_section) {
+  O o;
+  o.stop_fraction = test_section.stop_fraction;
+  o.time_step_safety = test_section.time_step_safety;
+  return o;
+}
+
 }  // namespace dem::lab
