@@ -171,19 +171,27 @@ void System::rebuild_neighbors() {
   out_torque_i_.assign(m, {});
   out_torque_j_.assign(m, {});
 
-  // CSR adjacency: for each particle, its interactions in increasing order (fixed gather order).
+  // CSR adjacency: for each particle p, its interactions in increasing pair order (fixed gather
+  // order). The list is sorted by (i, j), so every pair (x, p) with x < p comes before every pair
+  // (p, y): p's entries are a run where p is the second end, then a run where it is the first, and
+  // the gather in integrate() needs no per-entry branch on the side.
   csr_offset_.assign(n + 1, 0);
+  csr_mid_.assign(n, 0);
   for (const Pair& pr : pair_) {
     ++csr_offset_[pr[0] + 1];
     ++csr_offset_[pr[1] + 1];
+    ++csr_mid_[pr[1]];
   }
-  for (std::size_t i = 0; i < n; ++i) csr_offset_[i + 1] += csr_offset_[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    csr_offset_[i + 1] += csr_offset_[i];
+    csr_mid_[i] += csr_offset_[i];
+  }
   csr_entry_.assign(2 * m, 0);
   {
-    std::vector<std::uint32_t> fill(csr_offset_.begin(), csr_offset_.end() - 1);
+    std::vector<std::uint32_t> fill_second(csr_offset_.begin(), csr_offset_.end() - 1), fill_first(csr_mid_);
     for (std::size_t k = 0; k < m; ++k) {
-      csr_entry_[fill[pair_[k][0]]++] = static_cast<std::uint32_t>(2 * k);
-      csr_entry_[fill[pair_[k][1]]++] = static_cast<std::uint32_t>(2 * k + 1);
+      csr_entry_[fill_first[pair_[k][0]]++] = static_cast<std::uint32_t>(k);
+      csr_entry_[fill_second[pair_[k][1]]++] = static_cast<std::uint32_t>(k);
     }
   }
 
@@ -231,7 +239,11 @@ void System::compute_interactions_with(Model& model) {
   auto& broken = broken_scratch_;
   broken.resize(static_cast<std::size_t>(nthreads));
   for (auto& v : broken) v.clear();
-#pragma omp parallel for schedule(static) num_threads(nthreads) if (nthreads > 1)
+#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
+  {
+  // This thread's break records, looked up once per step rather than once per bonded pair.
+  std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
   for (std::size_t k = 0; k < m; ++k) {
     const std::uint32_t i = pair_[k][0], j = pair_[k][1];
     const double ri = p.radius_m[i], rj = p.radius_m[j];
@@ -257,12 +269,12 @@ void System::compute_interactions_with(Model& model) {
     }
     if (bonded) {
       const bond::StepSite at{time_s, p.position_m[i] + g.normal * g.lever_i_m};
-      model.update(static_cast<std::size_t>(b), g, at, bonds, f, mom,
-                   broken[static_cast<std::size_t>(omp_get_thread_num())]);
+      model.update(static_cast<std::size_t>(b), g, at, bonds, f, mom, my_broken);
     }
     out_force_[k] = f;
     out_torque_i_[k] = cross(g.normal * g.lever_i_m, f) + mom;
     out_torque_j_[k] = cross(g.normal * g.lever_j_m, f) - mom;
+  }
   }
   std::size_t nb = 0;
   for (const auto& v : broken) nb += v.size();
@@ -339,16 +351,16 @@ bool System::integrate() {
     Vec3 t = wall_torque_[i];
     wall_force_[i] = {};
     wall_torque_[i] = {};
-    for (std::uint32_t e = csr_offset_[i]; e < csr_offset_[i + 1]; ++e) {
-      const std::uint32_t code = csr_entry_[e];
-      const std::uint32_t k = code >> 1;
-      if (code & 1u) {
-        f -= out_force_[k];
-        t += out_torque_j_[k];
-      } else {
-        f += out_force_[k];
-        t += out_torque_i_[k];
-      }
+    const std::uint32_t mid = csr_mid_[i];
+    for (std::uint32_t e = csr_offset_[i]; e < mid; ++e) {  // pairs (x, i): i is the second end
+      const std::uint32_t k = csr_entry_[e];
+      f -= out_force_[k];
+      t += out_torque_j_[k];
+    }
+    for (std::uint32_t e = mid; e < csr_offset_[i + 1]; ++e) {  // pairs (i, y)
+      const std::uint32_t k = csr_entry_[e];
+      f += out_force_[k];
+      t += out_torque_i_[k];
     }
     force_[i] = f;
     torque_[i] = t;

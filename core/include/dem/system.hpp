@@ -109,7 +109,9 @@ class System {
   std::vector<Vec3> shear_force_;   // linear-contact shear history, force on i
   std::vector<std::int32_t> bond_of_;  // bond index or -1
   std::vector<Vec3> out_force_, out_torque_i_, out_torque_j_;
-  std::vector<std::uint32_t> csr_offset_, csr_entry_;  // per particle: interaction*2 + side
+  // Per particle p: entries csr_offset_[p] .. csr_mid_[p] are pairs (x, p), then up to
+  // csr_offset_[p + 1] pairs (p, y); each entry is a pair index.
+  std::vector<std::uint32_t> csr_offset_, csr_mid_, csr_entry_;
   std::vector<std::vector<std::uint32_t>> wall_candidates_;
   std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per candidate slot (index by particle)
   std::vector<Vec3> force_, torque_, wall_force_, wall_torque_;
