@@ -15,6 +15,7 @@
 #include "dem/error.hpp"
 #include "dem/random.hpp"
 #include "dem/units.hpp"
+#include "parallel_bond_batch.hpp"
 
 namespace dem {
 namespace {
@@ -166,6 +167,7 @@ void System::rebuild_neighbors() {
   pair_ = std::move(fresh);
   shear_force_ = std::move(shear);
   bond_of_ = std::move(bond_of);
+  classify_pairs();
   const std::size_t m = pair_.size();
   out_force_.assign(m, {});
   out_torque_i_.assign(m, {});
@@ -239,12 +241,8 @@ void System::compute_interactions_with(Model& model) {
   auto& broken = broken_scratch_;
   broken.resize(static_cast<std::size_t>(nthreads));
   for (auto& v : broken) v.clear();
-#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
-  {
-  // This thread's break records, looked up once per step rather than once per bonded pair.
-  std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-  for (std::size_t k = 0; k < m; ++k) {
+  // One pair of the list, any model (scalar): skipped when neither bonded nor overlapping.
+  auto pair_step = [&](std::size_t k, std::vector<BreakEvent>& my_broken) {
     const std::uint32_t i = pair_[k][0], j = pair_[k][1];
     const double ri = p.radius_m[i], rj = p.radius_m[j];
     const std::int32_t b = bond_of_[k];
@@ -255,7 +253,7 @@ void System::compute_interactions_with(Model& model) {
       out_force_[k] = {};
       out_torque_i_[k] = {};
       out_torque_j_[k] = {};
-      continue;
+      return;
     }
     const contact::PairGeometry g =
         contact::pair_geometry(p.position_m[i], p.position_m[j], p.velocity_mps[i], p.velocity_mps[j],
@@ -274,7 +272,37 @@ void System::compute_interactions_with(Model& model) {
     out_force_[k] = f;
     out_torque_i_[k] = cross(g.normal * g.lever_i_m, f) + mom;
     out_torque_j_[k] = cross(g.normal * g.lever_j_m, f) - mom;
-  }
+  };
+  if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
+    // The pairs without an engaged bond one by one, the engaged parallel bonds four at a time
+    // (parallel_bond_batch.cpp: the same operations per pair, so the same bits); each pair writes
+    // only its own slots, so the split changes no result.
+    const detail::BondBatchContext ctx{p.position_m.data(), p.velocity_mps.data(), p.angular_velocity_radps.data(),
+                                       p.radius_m.data(), pair_.data(), bond_of_.data(), shear_force_.data(),
+                                       out_force_.data(), out_torque_i_.data(), out_torque_j_.data(), dt, time_s, cp};
+    const std::size_t nloose = loose_pairs_.size(), nbonded = bonded_pairs_.size();
+#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
+    {
+      std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static) nowait
+      for (std::size_t e = 0; e < nloose; ++e) pair_step(loose_pairs_[e], my_broken);
+      // Static blocks of whole groups of four, the remainder to the last thread.
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t groups = nbonded / 4;
+      const std::size_t begin = 4 * (groups * t / nt);
+      const std::size_t end = t + 1 == nt ? nbonded : 4 * (groups * (t + 1) / nt);
+      detail::step_engaged_parallel_bonds(ctx, model, bonds, bonded_pairs_.data() + begin, end - begin, my_broken,
+                                          [&](std::uint32_t k) { pair_step(k, my_broken); });
+    }
+  } else {
+#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
+    {
+      // This thread's break records, looked up once per step rather than once per bonded pair.
+      std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < m; ++k) pair_step(k, my_broken);
+    }
   }
   std::size_t nb = 0;
   for (const auto& v : broken) nb += v.size();
@@ -285,6 +313,16 @@ void System::compute_interactions_with(Model& model) {
       return a.bond != c.bond ? a.bond < c.bond : a.element < c.element;
     });
     bonds.events.insert(bonds.events.end(), all.begin(), all.end());
+    classify_pairs();  // the broken bonds' pairs leave the engaged list
+  }
+}
+
+void System::classify_pairs() {
+  bonded_pairs_.clear();
+  loose_pairs_.clear();
+  for (std::size_t k = 0; k < pair_.size(); ++k) {
+    const std::int32_t b = bond_of_[k];
+    (b >= 0 && bonds.engaged[static_cast<std::size_t>(b)] ? bonded_pairs_ : loose_pairs_).push_back(static_cast<std::uint32_t>(k));
   }
 }
 

@@ -102,12 +102,16 @@ class System {
   template <class Model>
   void compute_interactions_with(Model& model);
   void compute_walls();
+  void classify_pairs();
   bool integrate();
 
   // Interaction list (pairs within the skin plus every intact bond), sorted by (i, j).
   std::vector<Pair> pair_;
   std::vector<Vec3> shear_force_;   // linear-contact shear history, force on i
   std::vector<std::int32_t> bond_of_;  // bond index or -1
+  // Pair indices (increasing) with an engaged bond, and the rest: refreshed at each rebuild and
+  // after a step in which bonds broke.
+  std::vector<std::uint32_t> bonded_pairs_, loose_pairs_;
   std::vector<Vec3> out_force_, out_torque_i_, out_torque_j_;
   // Per particle p: entries csr_offset_[p] .. csr_mid_[p] are pairs (x, p), then up to
   // csr_offset_[p + 1] pairs (p, y); each entry is a pair index.
