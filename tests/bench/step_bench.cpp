@@ -6,6 +6,9 @@
 // Particle count: DEMCAL_BENCH_PARTICLES (default 2000; 20000 is the normal resolution).
 // BM_DamagedSpecimenStep/1: the issue-13 figure, ns of core (CPU) time per bond-step at 1 thread on a
 // realistic state: platens loading, every 10th bond broken (its pair left as a contact or a gap).
+// Every benchmark steps a fixed window (kWindowSteps iterations) from the same prepared state, so two
+// binaries (or thread counts) time the same steps on the same damage, not as many steps as fit in
+// a time budget (a faster kernel would otherwise load the specimen further and break more bonds).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -17,6 +20,8 @@
 #include "dem/mix.hpp"
 
 namespace {
+
+constexpr benchmark::IterationCount kWindowSteps = 4000;
 
 struct Fixture {
   dem::Packing packing;
@@ -91,12 +96,12 @@ void BM_DamagedSpecimenStep(benchmark::State& state) {
   state.counters["ns_per_bond_step"] = benchmark::Counter(
       static_cast<double>(intact), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_DamagedSpecimenStep)->Arg(1)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_DamagedSpecimenStep)->Arg(1)->Unit(benchmark::kMicrosecond)->Iterations(kWindowSteps);
 
 void BM_BondedSpecimenStep(benchmark::State& state) { bonded_step(state, dem::bond::BondModelKind::Parallel); }
 void BM_FlatJointSpecimenStep(benchmark::State& state) { bonded_step(state, dem::bond::BondModelKind::FlatJoint); }
-BENCHMARK(BM_FlatJointSpecimenStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_BondedSpecimenStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_FlatJointSpecimenStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime()->Iterations(kWindowSteps);
+BENCHMARK(BM_BondedSpecimenStep)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime()->Iterations(kWindowSteps);
 
 }  // namespace
 
