@@ -99,6 +99,8 @@ inline BondStress bond_stress(double beta, const BondConstants& c, const BondSta
 /// (tension: sigma >= sigma_c; shear: tau >= c - sigma_n tan(phi)); a broken bond's state is zeroed.
 /// Increments: dFs = ks_bar A dUs, dMt = ks_bar J dtheta_t, dMb = kn_bar I dtheta_b, signed for the
 /// force/moment on end i, which the relative motion of j drags along.
+/// core/src/parallel_bond_batch.cpp repeats these operations four lanes wide for the System's step:
+/// change both (tests/core/bond_batch_test.cpp compares them to the bit).
 inline BondStatus update_bond(double beta, const BondConstants& c, double rest_distance_m, const BondStrength& strength,
                               const contact::PairGeometry& g, BondState& b, double tan_friction_angle) {
   const double dt = g.dt_s;
