@@ -20,6 +20,7 @@ add_library(demcal_calib
   src/validate.cpp
   src/study/parameter.cpp
   src/study/runs.cpp
+  src/study/stats_fields.cpp
   src/study/output.cpp
   src/study/sweep.cpp
   src/study/sensitivity.cpp

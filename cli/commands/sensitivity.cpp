@@ -72,21 +72,22 @@ int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const s
 
   if (a.common.json) {
     nlohmann::json ranked = nlohmann::json::array();
+    const auto peak_cols = calib::study::stats_columns({"mean_peak_pa", "sdev_peak_pa"});
     for (std::size_t rank = 0; rank < r.ranked.size(); ++rank) {
       const auto& e = r.ranked[rank];
       const auto& p = *r.parameters[e.parameter];
       nlohmann::json levels = nlohmann::json::array();
       for (std::size_t l = 0; l < calib::study::kLevels.size(); ++l) {
         const auto& pt = r.points[e.points[l]];
-        levels.push_back({{"level", pt.level},
-                          {"value", pt.value},
-                          {"skipped", pt.skipped},
-                          {"mean_peak_stress_mpa", json_number(pt.stats.mean_peak_pa / kMPa)},
-                          {"sdev_peak_stress_mpa", sdev_json(pt.stats.sdev_peak_pa / kMPa, pt.stats.ok_runs)},
-                          {"peak_change", json_number(pt.peak_change)},
-                          {"strain_at_peak_change", json_number(pt.strain_change)},
-                          {"modulus_change", json_number(pt.modulus_change)},
-                          {"note", pt.note}});
+        nlohmann::json level = stats_json(peak_cols, pt.stats);
+        level.update({{"level", pt.level},
+                      {"value", pt.value},
+                      {"skipped", pt.skipped},
+                      {"peak_change", json_number(pt.peak_change)},
+                      {"strain_at_peak_change", json_number(pt.strain_change)},
+                      {"modulus_change", json_number(pt.modulus_change)},
+                      {"note", pt.note}});
+        levels.push_back(std::move(level));
       }
       ranked.push_back({{"rank", rank + 1},
                         {"parameter", std::string(p.name)},

@@ -21,6 +21,7 @@
 #include "calib/study/output.hpp"
 #include "calib/study/parameter.hpp"
 #include "calib/study/runs.hpp"
+#include "calib/study/stats_fields.hpp"
 #include "../validators.hpp"
 #include "dem/error.hpp"
 #include "dem/io/packing_io.hpp"
@@ -207,19 +208,30 @@ inline nlohmann::json study_json(const std::string& command, const calib::study:
           {"files", files_j}};
 }
 
+/// Columns of a PointStats as JSON (point_stats_fields(): display keys and units, MPa, GPa): NaN is
+/// null, and so is a standard deviation below two ok runs.
+inline nlohmann::json stats_json(const calib::study::StatsColumns& cols, const calib::study::PointStats& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& f : cols) {
+    const dem::schema::Value v = dem::schema::display_value(f, s);
+    const std::string key(f.shown_key());
+    if (const auto* u = std::get_if<std::uint64_t>(&v)) j[key] = *u;
+    else if (calib::study::is_spread(f)) j[key] = sdev_json(dem::schema::as_double(v), s.ok_runs);
+    else j[key] = json_number(dem::schema::as_double(v));
+  }
+  return j;
+}
+
 /// The per-point numbers of a PointStats as JSON (MPa, GPa), with the per-seed peaks.
 inline nlohmann::json point_json(const calib::study::PointStats& s, const std::vector<calib::UcsOutcome>& runs) {
+  static const calib::study::StatsColumns cols = calib::study::stats_columns(
+      {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "mean_young_modulus_pa", "sdev_young_modulus_pa",
+       "mean_poisson_ratio", "tension_fraction", "ok_runs"});
   nlohmann::json peaks = nlohmann::json::array();
   for (const auto& r : runs) peaks.push_back(r.ok ? json_number(r.peak_stress_pa / dem::units::kMPa) : nlohmann::json(nullptr));
-  return {{"mean_peak_stress_mpa", json_number(s.mean_peak_pa / dem::units::kMPa)},
-          {"sdev_peak_stress_mpa", sdev_json(s.sdev_peak_pa / dem::units::kMPa, s.ok_runs)},
-          {"mean_strain_at_peak", json_number(s.mean_strain_at_peak)},
-          {"mean_young_modulus_gpa", json_number(s.mean_young_modulus_pa / dem::units::kGPa)},
-          {"sdev_young_modulus_gpa", sdev_json(s.sdev_young_modulus_pa / dem::units::kGPa, s.ok_runs)},
-          {"mean_poisson_ratio", json_number(s.mean_poisson_ratio)},
-          {"tension_fraction", json_number(s.tension_fraction)},
-          {"ok_runs", s.ok_runs},
-          {"peak_stress_mpa_per_seed", peaks}};
+  nlohmann::json j = stats_json(cols, s);
+  j["peak_stress_mpa_per_seed"] = peaks;
+  return j;
 }
 
 }  // namespace demcal::cli

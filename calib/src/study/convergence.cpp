@@ -6,6 +6,7 @@
 #include <cmath>
 #include <span>
 
+#include "calib/study/stats_fields.hpp"
 #include "dem/csv.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
@@ -131,21 +132,34 @@ ConvergenceResult run_convergence(const ConvergenceOptions& o, Executor& executo
   return r;
 }
 
+namespace {
+// The convergence study's columns of PointStats (point_stats_fields()) before and after the changes
+// relative to the finer level; the HDF5 /table leaves out `runs`.
+const StatsColumns& convergence_columns() {
+  static const StatsColumns cols = stats_columns(
+      {"mean_particles", "mean_bonds", "mean_peak_pa", "sdev_peak_pa", "mean_young_modulus_pa", "sdev_young_modulus_pa",
+       "mean_poisson_ratio", "mean_strain_at_peak", "mean_broken_tension", "mean_broken_shear", "tension_fraction"});
+  return cols;
+}
+const StatsColumns& convergence_counts() {
+  static const StatsColumns cols = stats_columns({"ok_runs", "runs"});
+  return cols;
+}
+}  // namespace
+
 CsvText convergence_table(const ConvergenceResult& r) {
   CsvText t;
-  t.header = {"level", "nominal_particles", "mean_particles", "mean_bonds", "mean_peak_stress_mpa",
-              "sdev_peak_stress_mpa", "mean_young_modulus_gpa", "sdev_young_modulus_gpa", "mean_poisson_ratio",
-              "mean_strain_at_peak", "mean_broken_tension", "mean_broken_shear", "tension_fraction",
-              "peak_change_percent", "modulus_change_percent", "ok_runs", "runs"};
+  t.header = {"level", "nominal_particles"};
+  append_header(t.header, convergence_columns());
+  t.header.insert(t.header.end(), {"peak_change_percent", "modulus_change_percent"});
+  append_header(t.header, convergence_counts());
   for (const auto& row : r.rows) {
-    const PointStats& s = row.stats;
-    t.rows.push_back({row.level.label, csv_number(row.nominal_particles), csv_number(s.mean_particles),
-                      csv_number(s.mean_bonds), csv_number(s.mean_peak_pa / kMPa), csv_number(s.sdev_peak_pa / kMPa),
-                      csv_number(s.mean_young_modulus_pa / kGPa), csv_number(s.sdev_young_modulus_pa / kGPa),
-                      csv_number(s.mean_poisson_ratio), csv_number(s.mean_strain_at_peak),
-                      csv_number(s.mean_broken_tension), csv_number(s.mean_broken_shear),
-                      csv_number(s.tension_fraction), csv_number(100.0 * row.peak_change),
-                      csv_number(100.0 * row.modulus_change), std::to_string(s.ok_runs), std::to_string(s.runs)});
+    std::vector<std::string> cells{row.level.label, csv_number(row.nominal_particles)};
+    append_cells(cells, convergence_columns(), row.stats);
+    cells.push_back(csv_number(100.0 * row.peak_change));
+    cells.push_back(csv_number(100.0 * row.modulus_change));
+    append_cells(cells, convergence_counts(), row.stats);
+    t.rows.push_back(std::move(cells));
   }
   return t;
 }
@@ -168,44 +182,22 @@ void write_convergence(const ConvergenceResult& r, const StudyFiles& files, cons
     h5::Handle tg = h5::create_group(root, "table");
     const hid_t t = tg.id();
     std::vector<std::string> label;
-    std::vector<double> nominal, particles, bonds, peak, speak, modulus, smodulus, nu, strain, bt, bs, tf, dpeak, dmod;
-    std::vector<std::int64_t> ok;
+    std::vector<double> nominal, dpeak, dmod;
+    std::vector<PointStats> stats;
     for (const auto& row : r.rows) {
-      const PointStats& s = row.stats;
       label.push_back(row.level.label);
       nominal.push_back(row.nominal_particles);
-      particles.push_back(s.mean_particles);
-      bonds.push_back(s.mean_bonds);
-      peak.push_back(s.mean_peak_pa);
-      speak.push_back(s.sdev_peak_pa);
-      modulus.push_back(s.mean_young_modulus_pa);
-      smodulus.push_back(s.sdev_young_modulus_pa);
-      nu.push_back(s.mean_poisson_ratio);
-      strain.push_back(s.mean_strain_at_peak);
-      bt.push_back(s.mean_broken_tension);
-      bs.push_back(s.mean_broken_shear);
-      tf.push_back(s.tension_fraction);
       dpeak.push_back(row.peak_change);
       dmod.push_back(row.modulus_change);
-      ok.push_back(static_cast<std::int64_t>(s.ok_runs));
+      stats.push_back(row.stats);
     }
     using D = std::span<const double>;
     h5::write_strings(t, "level", label);
     h5::write_vector(t, "nominal_particles", D(nominal), "");
-    h5::write_vector(t, "mean_particles", D(particles), "");
-    h5::write_vector(t, "mean_bonds", D(bonds), "");
-    h5::write_vector(t, "mean_peak_stress_pa", D(peak), "Pa");
-    h5::write_vector(t, "sdev_peak_stress_pa", D(speak), "Pa");
-    h5::write_vector(t, "mean_young_modulus_pa", D(modulus), "Pa");
-    h5::write_vector(t, "sdev_young_modulus_pa", D(smodulus), "Pa");
-    h5::write_vector(t, "mean_poisson_ratio", D(nu), "");
-    h5::write_vector(t, "mean_strain_at_peak", D(strain), "");
-    h5::write_vector(t, "mean_broken_tension", D(bt), "");
-    h5::write_vector(t, "mean_broken_shear", D(bs), "");
-    h5::write_vector(t, "tension_fraction", D(tf), "");
+    write_stats_columns(t, convergence_columns(), stats);
     h5::write_vector(t, "peak_change", D(dpeak), "");
     h5::write_vector(t, "modulus_change", D(dmod), "");
-    h5::write_vector(t, "ok_runs", std::span<const std::int64_t>(ok), "");
+    write_stats_columns(t, convergence_counts(), stats);  // ok_runs (`runs` is kNoH5)
     std::vector<std::size_t> point;
     for (std::size_t i = 0; i < r.runs.size(); ++i) point.push_back(i / r.base.seeds);
     write_runs_group(root, r.tasks, r.runs, point);

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <span>
 
+#include "calib/study/stats_fields.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/record_h5.hpp"
@@ -185,21 +186,37 @@ SensitivityResult run_sensitivity(const SensitivityOptions& o, Executor& executo
   return r;
 }
 
+namespace {
+// The sensitivity study's columns of PointStats (point_stats_fields()) before and after the changes
+// relative to the initial point; all of them are datasets of the HDF5 /points group.
+const StatsColumns& sensitivity_columns() {
+  static const StatsColumns cols = stats_columns(
+      {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "mean_young_modulus_pa", "mean_poisson_ratio"});
+  return cols;
+}
+const StatsColumns& sensitivity_tail() {
+  static const StatsColumns cols = stats_columns({"tension_fraction", "ok_runs"});
+  return cols;
+}
+}  // namespace
+
 CsvText sensitivity_points_table(const SensitivityResult& r) {
   CsvText t;
-  t.header = {"parameter",        "unit",         "level",          "value",
-              "mean_peak_stress_mpa", "sdev_peak_stress_mpa", "mean_strain_at_peak", "mean_young_modulus_gpa",
-              "mean_poisson_ratio",   "peak_change_percent",  "strain_at_peak_change_percent",
-              "modulus_change_percent", "tension_fraction", "ok_runs", "runs", "note"};
+  t.header = {"parameter", "unit", "level", "value"};
+  append_header(t.header, sensitivity_columns());
+  t.header.insert(t.header.end(), {"peak_change_percent", "strain_at_peak_change_percent", "modulus_change_percent"});
+  append_header(t.header, sensitivity_tail());
+  t.header.insert(t.header.end(), {"runs", "note"});
   for (const auto& pt : r.points) {
     const MicroParameter& p = *r.parameters[pt.parameter];
-    const PointStats& s = pt.stats;
-    t.rows.push_back({std::string(p.name), std::string(p.unit), std::to_string(pt.level), csv_number(pt.value),
-                      csv_number(s.mean_peak_pa / kMPa), csv_number(s.sdev_peak_pa / kMPa),
-                      csv_number(s.mean_strain_at_peak), csv_number(s.mean_young_modulus_pa / kGPa),
-                      csv_number(s.mean_poisson_ratio), pct(pt.peak_change), pct(pt.strain_change),
-                      pct(pt.modulus_change), csv_number(s.tension_fraction), std::to_string(s.ok_runs),
-                      std::to_string(pt.skipped ? 0 : s.runs), pt.note});
+    std::vector<std::string> cells{std::string(p.name), std::string(p.unit), std::to_string(pt.level),
+                                   csv_number(pt.value)};
+    append_cells(cells, sensitivity_columns(), pt.stats);
+    cells.insert(cells.end(), {pct(pt.peak_change), pct(pt.strain_change), pct(pt.modulus_change)});
+    append_cells(cells, sensitivity_tail(), pt.stats);
+    cells.push_back(std::to_string(pt.skipped ? 0 : pt.stats.runs));
+    cells.push_back(pt.note);
+    t.rows.push_back(std::move(cells));
   }
   return t;
 }
@@ -251,25 +268,20 @@ void write_sensitivity(const SensitivityResult& r, const StudyFiles& files, cons
     {
       h5::Handle g = h5::create_group(root, "points");
       std::vector<std::string> name, unit, note;
-      std::vector<std::int64_t> level, skipped, ok;
-      std::vector<double> value, peak, speak, strain, modulus, nu, dpeak, dstrain, dmod, tf;
+      std::vector<std::int64_t> level, skipped;
+      std::vector<double> value, dpeak, dstrain, dmod;
+      std::vector<PointStats> stats;
       for (const auto& pt : r.points) {
         name.emplace_back(r.parameters[pt.parameter]->name);
         unit.emplace_back(r.parameters[pt.parameter]->unit);
         note.push_back(pt.note);
         level.push_back(pt.level);
         skipped.push_back(pt.skipped ? 1 : 0);
-        ok.push_back(static_cast<std::int64_t>(pt.stats.ok_runs));
         value.push_back(pt.value);
-        peak.push_back(pt.stats.mean_peak_pa);
-        speak.push_back(pt.stats.sdev_peak_pa);
-        strain.push_back(pt.stats.mean_strain_at_peak);
-        modulus.push_back(pt.stats.mean_young_modulus_pa);
-        nu.push_back(pt.stats.mean_poisson_ratio);
         dpeak.push_back(pt.peak_change);
         dstrain.push_back(pt.strain_change);
         dmod.push_back(pt.modulus_change);
-        tf.push_back(pt.stats.tension_fraction);
+        stats.push_back(pt.stats);
       }
       const hid_t id = g.id();
       h5::write_strings(id, "parameter", name);
@@ -277,17 +289,12 @@ void write_sensitivity(const SensitivityResult& r, const StudyFiles& files, cons
       h5::write_strings(id, "note", note);
       h5::write_vector(id, "level", I(level), "");
       h5::write_vector(id, "skipped", I(skipped), "");
-      h5::write_vector(id, "ok_runs", I(ok), "");
       h5::write_vector(id, "value", D(value), "see unit");
-      h5::write_vector(id, "mean_peak_stress_pa", D(peak), "Pa");
-      h5::write_vector(id, "sdev_peak_stress_pa", D(speak), "Pa");
-      h5::write_vector(id, "mean_strain_at_peak", D(strain), "");
-      h5::write_vector(id, "mean_young_modulus_pa", D(modulus), "Pa");
-      h5::write_vector(id, "mean_poisson_ratio", D(nu), "");
+      write_stats_columns(id, sensitivity_columns(), stats);
       h5::write_vector(id, "peak_change", D(dpeak), "");
       h5::write_vector(id, "strain_at_peak_change", D(dstrain), "");
       h5::write_vector(id, "modulus_change", D(dmod), "");
-      h5::write_vector(id, "tension_fraction", D(tf), "");
+      write_stats_columns(id, sensitivity_tail(), stats);
     }
     {
       h5::Handle g = h5::create_group(root, "ranked");

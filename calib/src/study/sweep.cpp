@@ -6,6 +6,7 @@
 #include <span>
 #include <sstream>
 
+#include "calib/study/stats_fields.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/record_h5.hpp"
@@ -86,19 +87,24 @@ SweepResult run_sweep(const SweepOptions& o, Executor& executor, const RunProgre
   return r;
 }
 
+namespace {
+// The sweep's columns of PointStats (point_stats_fields()), in CSV order; the HDF5 /table leaves out `runs`.
+const StatsColumns& sweep_columns() {
+  static const StatsColumns cols = stats_columns(
+      {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "sdev_strain_at_peak", "mean_young_modulus_pa",
+       "sdev_young_modulus_pa", "mean_poisson_ratio", "mean_broken_tension", "mean_broken_shear", "tension_fraction",
+       "ok_runs", "runs"});
+  return cols;
+}
+}  // namespace
+
 CsvText sweep_table(const SweepResult& r) {
   CsvText t;
-  t.header = {std::string(r.parameter->name), "mean_peak_stress_mpa", "sdev_peak_stress_mpa", "mean_strain_at_peak",
-              "sdev_strain_at_peak", "mean_young_modulus_gpa", "sdev_young_modulus_gpa", "mean_poisson_ratio",
-              "mean_broken_tension", "mean_broken_shear", "tension_fraction", "ok_runs", "runs"};
+  t.header = {std::string(r.parameter->name)};
+  append_header(t.header, sweep_columns());
   for (const auto& row : r.rows) {
-    const PointStats& s = row.stats;
-    t.rows.push_back({csv_number(row.value), csv_number(s.mean_peak_pa / kMPa), csv_number(s.sdev_peak_pa / kMPa),
-                      csv_number(s.mean_strain_at_peak), csv_number(s.sdev_strain_at_peak),
-                      csv_number(s.mean_young_modulus_pa / kGPa), csv_number(s.sdev_young_modulus_pa / kGPa),
-                      csv_number(s.mean_poisson_ratio), csv_number(s.mean_broken_tension),
-                      csv_number(s.mean_broken_shear), csv_number(s.tension_fraction), std::to_string(s.ok_runs),
-                      std::to_string(s.runs)});
+    t.rows.push_back({csv_number(row.value)});
+    append_cells(t.rows.back(), sweep_columns(), row.stats);
   }
   return t;
 }
@@ -120,36 +126,14 @@ void write_sweep(const SweepResult& r, const StudyFiles& files, const std::strin
     }
     h5::Handle tg = h5::create_group(root, "table");
     const hid_t t = tg.id();
-    std::vector<double> value, peak, speak, strain, sstrain, modulus, smodulus, nu, bt, bs, tf;
-    std::vector<std::int64_t> ok;
+    std::vector<double> value;
+    std::vector<PointStats> stats;
     for (const auto& row : r.rows) {
-      const PointStats& s = row.stats;
       value.push_back(row.value);
-      peak.push_back(s.mean_peak_pa);
-      speak.push_back(s.sdev_peak_pa);
-      strain.push_back(s.mean_strain_at_peak);
-      sstrain.push_back(s.sdev_strain_at_peak);
-      modulus.push_back(s.mean_young_modulus_pa);
-      smodulus.push_back(s.sdev_young_modulus_pa);
-      nu.push_back(s.mean_poisson_ratio);
-      bt.push_back(s.mean_broken_tension);
-      bs.push_back(s.mean_broken_shear);
-      tf.push_back(s.tension_fraction);
-      ok.push_back(static_cast<std::int64_t>(s.ok_runs));
+      stats.push_back(row.stats);
     }
-    using D = std::span<const double>;
-    h5::write_vector(t, "value", D(value), r.parameter->unit);
-    h5::write_vector(t, "mean_peak_stress_pa", D(peak), "Pa");
-    h5::write_vector(t, "sdev_peak_stress_pa", D(speak), "Pa");
-    h5::write_vector(t, "mean_strain_at_peak", D(strain), "");
-    h5::write_vector(t, "sdev_strain_at_peak", D(sstrain), "");
-    h5::write_vector(t, "mean_young_modulus_pa", D(modulus), "Pa");
-    h5::write_vector(t, "sdev_young_modulus_pa", D(smodulus), "Pa");
-    h5::write_vector(t, "mean_poisson_ratio", D(nu), "");
-    h5::write_vector(t, "mean_broken_tension", D(bt), "");
-    h5::write_vector(t, "mean_broken_shear", D(bs), "");
-    h5::write_vector(t, "tension_fraction", D(tf), "");
-    h5::write_vector(t, "ok_runs", std::span<const std::int64_t>(ok), "");
+    h5::write_vector(t, "value", std::span<const double>(value), r.parameter->unit);
+    write_stats_columns(t, sweep_columns(), stats);  // `runs` is kNoH5
     std::vector<std::size_t> point;
     for (std::size_t i = 0; i < r.runs.size(); ++i) point.push_back(i / r.base.seeds);
     write_runs_group(root, r.tasks, r.runs, point);

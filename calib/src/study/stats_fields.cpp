@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+#include "calib/study/stats_fields.hpp"
+
+#include <array>
+#include <span>
+#include <stdexcept>
+
+#include "calib/study/output.hpp"
+#include "dem/io/schema_h5.hpp"
+#include "dem/units.hpp"
+
+namespace calib::study {
+namespace {
+
+namespace s = dem::schema;
+using P = PointStats;
+constexpr unsigned kStat = s::kNoToml | s::kNoCheck;  // what the runs measured: no TOML key, no range check
+using dem::units::kGPa;
+using dem::units::kMPa;
+
+const std::array<s::Field<P>, 15> kPointStats{{
+    {.group = "", .key = "runs", .unit = "1", .range = s::any(), .doc = "runs of the point (K seeds)",
+     .flags = kStat | s::kNoH5, DEM_SCHEMA_MEMBER(P, runs)},
+    {.group = "", .key = "ok_runs", .unit = "1", .range = s::any(), .doc = "runs that gave a positive peak",
+     .flags = kStat, DEM_SCHEMA_MEMBER(P, ok_runs)},
+    {.group = "", .key = "mean_peak_pa", .unit = "Pa", .range = s::any(), .doc = "mean peak stress over the ok runs",
+     .display_key = "mean_peak_stress_mpa", .display_unit = "MPa", .scale = kMPa, .h5_name = "mean_peak_stress_pa",
+     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_peak_pa)},
+    {.group = "", .key = "sdev_peak_pa", .unit = "Pa", .range = s::any(),
+     .doc = "sample standard deviation (n - 1) of the peak; NaN below two ok runs", .display_key = "sdev_peak_stress_mpa",
+     .display_unit = "MPa", .scale = kMPa, .h5_name = "sdev_peak_stress_pa", .flags = kStat,
+     DEM_SCHEMA_MEMBER(P, sdev_peak_pa)},
+    {.group = "", .key = "mean_strain_at_peak", .unit = "1", .range = s::any(), .doc = "mean axial strain at the peak",
+     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_strain_at_peak)},
+    {.group = "", .key = "sdev_strain_at_peak", .unit = "1", .range = s::any(),
+     .doc = "sample standard deviation of the strain at the peak", .flags = kStat,
+     DEM_SCHEMA_MEMBER(P, sdev_strain_at_peak)},
+    {.group = "", .key = "mean_young_modulus_pa", .unit = "Pa", .range = s::any(), .doc = "mean Young's modulus",
+     .display_key = "mean_young_modulus_gpa", .display_unit = "GPa", .scale = kGPa, .flags = kStat,
+     DEM_SCHEMA_MEMBER(P, mean_young_modulus_pa)},
+    {.group = "", .key = "sdev_young_modulus_pa", .unit = "Pa", .range = s::any(),
+     .doc = "sample standard deviation of Young's modulus", .display_key = "sdev_young_modulus_gpa",
+     .display_unit = "GPa", .scale = kGPa, .flags = kStat, DEM_SCHEMA_MEMBER(P, sdev_young_modulus_pa)},
+    {.group = "", .key = "mean_poisson_ratio", .unit = "1", .range = s::any(), .doc = "mean Poisson's ratio",
+     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_poisson_ratio)},
+    {.group = "", .key = "mean_particles", .unit = "1", .range = s::any(), .doc = "mean particle count",
+     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_particles)},
+    {.group = "", .key = "mean_bonds", .unit = "1", .range = s::any(), .doc = "mean count of installed bonds",
+     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_bonds)},
+    {.group = "", .key = "mean_broken_tension", .unit = "1", .range = s::any(), .doc = "mean bonds broken in tension",
+     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_broken_tension)},
+    {.group = "", .key = "mean_broken_shear", .unit = "1", .range = s::any(), .doc = "mean bonds broken in shear",
+     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_broken_shear)},
+    {.group = "", .key = "tension_fraction", .unit = "1", .range = s::any(),
+     .doc = "bonds broken in tension / all broken bonds, pooled over the runs", .flags = kStat,
+     DEM_SCHEMA_MEMBER(P, tension_fraction)},
+    {.group = "", .key = "messages", .unit = "", .range = s::any(), .doc = "failures, \"seed 3: ...\" joined with \"; \"",
+     .flags = kStat | s::kNoH5 | s::kNoJson, DEM_SCHEMA_MEMBER(P, messages)},
+}};
+
+}  // namespace
+
+s::Table<PointStats> point_stats_fields() { return kPointStats; }
+
+StatsColumns stats_columns(std::initializer_list<std::string_view> keys) {
+  StatsColumns cols;
+  for (std::string_view k : keys) {
+    const auto* f = s::find(point_stats_fields(), k);
+    if (!f) throw std::logic_error("PointStats has no field " + std::string(k));
+    cols.push_back(*f);
+  }
+  return cols;
+}
+
+bool is_spread(const s::Field<PointStats>& f) { return f.key.starts_with("sdev_"); }
+
+void append_header(std::vector<std::string>& header, const StatsColumns& cols) {
+  for (const auto& f : cols) header.emplace_back(f.shown_key());
+}
+
+void append_cells(std::vector<std::string>& row, const StatsColumns& cols, const PointStats& st) {
+  for (const auto& f : cols) {
+    const s::Value v = s::display_value(f, st);
+    if (const auto* u = std::get_if<std::uint64_t>(&v)) row.push_back(std::to_string(*u));
+    else if (const auto* t = std::get_if<std::string>(&v)) row.push_back(*t);
+    else row.push_back(csv_number(s::as_double(v)));
+  }
+}
+
+void write_stats_columns(hid_t group, const StatsColumns& cols, const std::vector<PointStats>& points) {
+  StatsColumns h5 = cols;
+  for (auto& f : h5)
+    if (f.unit == "1") f.unit = "";
+  dem::io::write_columns(group, s::Table<PointStats>(h5), std::span<const PointStats>(points));
+}
+
+}  // namespace calib::study
