@@ -224,7 +224,7 @@ inline nlohmann::json stats_json(const calib::study::StatsColumns& cols, const c
 
 /// The per-point numbers of a PointStats as JSON (MPa, GPa), with the per-seed peaks.
 inline nlohmann::json point_json(const calib::study::PointStats& s, const std::vector<calib::UcsOutcome>& runs) {
-  static const calib::study::StatsColumns cols = calib::study::stats_columns(
+  static const calib::study::StatsColumns cols = calib::study::stats_columns(  // the keys of issue 6
       {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "mean_young_modulus_pa", "sdev_young_modulus_pa",
        "mean_poisson_ratio", "tension_fraction", "ok_runs"});
   nlohmann::json peaks = nlohmann::json::array();

@@ -132,21 +132,6 @@ ConvergenceResult run_convergence(const ConvergenceOptions& o, Executor& executo
   return r;
 }
 
-namespace {
-// The convergence study's columns of PointStats (point_stats_fields()) before and after the changes
-// relative to the finer level; the HDF5 /table leaves out `runs`.
-const StatsColumns& convergence_columns() {
-  static const StatsColumns cols = stats_columns(
-      {"mean_particles", "mean_bonds", "mean_peak_pa", "sdev_peak_pa", "mean_young_modulus_pa", "sdev_young_modulus_pa",
-       "mean_poisson_ratio", "mean_strain_at_peak", "mean_broken_tension", "mean_broken_shear", "tension_fraction"});
-  return cols;
-}
-const StatsColumns& convergence_counts() {
-  static const StatsColumns cols = stats_columns({"ok_runs", "runs"});
-  return cols;
-}
-}  // namespace
-
 CsvText convergence_table(const ConvergenceResult& r) {
   CsvText t;
   t.header = {"level", "nominal_particles"};

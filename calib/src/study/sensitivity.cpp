@@ -186,20 +186,6 @@ SensitivityResult run_sensitivity(const SensitivityOptions& o, Executor& executo
   return r;
 }
 
-namespace {
-// The sensitivity study's columns of PointStats (point_stats_fields()) before and after the changes
-// relative to the initial point; all of them are datasets of the HDF5 /points group.
-const StatsColumns& sensitivity_columns() {
-  static const StatsColumns cols = stats_columns(
-      {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "mean_young_modulus_pa", "mean_poisson_ratio"});
-  return cols;
-}
-const StatsColumns& sensitivity_tail() {
-  static const StatsColumns cols = stats_columns({"tension_fraction", "ok_runs"});
-  return cols;
-}
-}  // namespace
-
 CsvText sensitivity_points_table(const SensitivityResult& r) {
   CsvText t;
   t.header = {"parameter", "unit", "level", "value"};

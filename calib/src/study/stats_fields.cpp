@@ -72,6 +72,66 @@ StatsColumns stats_columns(std::initializer_list<std::string_view> keys) {
   return cols;
 }
 
+const StatsColumns& sweep_columns() {
+  static const StatsColumns cols = stats_columns(
+      {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "sdev_strain_at_peak", "mean_young_modulus_pa",
+       "sdev_young_modulus_pa", "mean_poisson_ratio", "mean_broken_tension", "mean_broken_shear", "tension_fraction",
+       "ok_runs", "runs"});
+  return cols;
+}
+
+const StatsColumns& convergence_columns() {
+  static const StatsColumns cols = stats_columns(
+      {"mean_particles", "mean_bonds", "mean_peak_pa", "sdev_peak_pa", "mean_young_modulus_pa", "sdev_young_modulus_pa",
+       "mean_poisson_ratio", "mean_strain_at_peak", "mean_broken_tension", "mean_broken_shear", "tension_fraction"});
+  return cols;
+}
+
+const StatsColumns& convergence_counts() {
+  static const StatsColumns cols = stats_columns({"ok_runs", "runs"});
+  return cols;
+}
+
+const StatsColumns& sensitivity_columns() {
+  static const StatsColumns cols = stats_columns(
+      {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "mean_young_modulus_pa", "mean_poisson_ratio"});
+  return cols;
+}
+
+const StatsColumns& sensitivity_tail() {
+  static const StatsColumns cols = stats_columns({"tension_fraction", "ok_runs"});
+  return cols;
+}
+
+std::string study_tables_doc() {
+  auto in = [](std::initializer_list<const StatsColumns*> lists, std::string_view key) {
+    for (const auto* l : lists)
+      for (const auto& f : *l)
+        if (f.key == key) return std::string("yes");
+    return std::string("-");
+  };
+  std::string o =
+      "\n## Study tables: `/table/` (sweep, convergence) and `/points/` (sensitivity)\n\n"
+      "One row per design point. The statistics of a point over its seeds (ok runs only) are generated from\n"
+      "the field table of PointStats (calib/src/study/stats_fields.cpp); their CSV and `--json` columns are\n"
+      "the display keys in brackets (else the dataset's name). Dimensionless datasets carry an empty `units`.\n"
+      "Also in the groups: sweep `value` (the parameter's unit); convergence `level` (string),\n"
+      "`nominal_particles`, `peak_change`, `modulus_change` (relative to the finer level); sensitivity `parameter`, `unit`, `note` (strings),\n"
+      "`level`, `skipped` (int64), `value`, `peak_change`, `strain_at_peak_change`, `modulus_change`.\n\n"
+      "| dataset | type | `units` | meaning | sweep | convergence | sensitivity |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& f : point_stats_fields()) {
+    if (f.has(s::kNoH5)) continue;
+    o += "| `" + f.h5_attr() + "` | " + (f.type == s::Type::Real ? "float64" : "int64") + " | " +
+         (f.unit == "1" ? "-" : std::string(f.unit)) + " | " + std::string(f.doc) +
+         (f.shown_key() == f.h5_attr() ? std::string()
+                                       : " (`" + std::string(f.shown_key()) + "`, " + std::string(f.shown_unit()) + ")") +
+         " | " +
+         in({&sweep_columns()}, f.key) + " | " + in({&convergence_columns(), &convergence_counts()}, f.key) + " | " +
+         in({&sensitivity_columns(), &sensitivity_tail()}, f.key) + " |\n";
+  }
+  return o;
+}
+
 bool is_spread(const s::Field<PointStats>& f) { return f.key.starts_with("sdev_"); }
 
 void append_header(std::vector<std::string>& header, const StatsColumns& cols) {

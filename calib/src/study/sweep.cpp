@@ -87,17 +87,6 @@ SweepResult run_sweep(const SweepOptions& o, Executor& executor, const RunProgre
   return r;
 }
 
-namespace {
-// The sweep's columns of PointStats (point_stats_fields()), in CSV order; the HDF5 /table leaves out `runs`.
-const StatsColumns& sweep_columns() {
-  static const StatsColumns cols = stats_columns(
-      {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "sdev_strain_at_peak", "mean_young_modulus_pa",
-       "sdev_young_modulus_pa", "mean_poisson_ratio", "mean_broken_tension", "mean_broken_shear", "tension_fraction",
-       "ok_runs", "runs"});
-  return cols;
-}
-}  // namespace
-
 CsvText sweep_table(const SweepResult& r) {
   CsvText t;
   t.header = {std::string(r.parameter->name)};

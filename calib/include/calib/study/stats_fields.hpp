@@ -23,6 +23,21 @@ namespace calib::study {
 using StatsColumns = std::vector<dem::schema::Field<PointStats>>;
 [[nodiscard]] StatsColumns stats_columns(std::initializer_list<std::string_view> keys);
 
+/// Each study's columns, in its CSV order (the HDF5 datasets are the same columns but `runs`).
+/// Sweep: after the swept value.
+[[nodiscard]] const StatsColumns& sweep_columns();
+/// Convergence: after level and nominal_particles, before the changes (convergence_counts() after them).
+[[nodiscard]] const StatsColumns& convergence_columns();
+[[nodiscard]] const StatsColumns& convergence_counts();
+/// Sensitivity (CSV and `/points`): after the parameter's value, before the changes
+/// (sensitivity_tail() after them).
+[[nodiscard]] const StatsColumns& sensitivity_columns();
+[[nodiscard]] const StatsColumns& sensitivity_tail();
+
+/// The section of docs/hdf5_schema.md on the study tables: every PointStats dataset and the groups
+/// that carry it (`demcal schema-docs`).
+[[nodiscard]] std::string study_tables_doc();
+
 /// A sample standard deviation (n - 1): undefined, and shown as null / "–", below two runs.
 [[nodiscard]] bool is_spread(const dem::schema::Field<PointStats>& f);
 
