@@ -12,12 +12,14 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 
 #include "calib/executor.hpp"
 #include "calib/study/convergence.hpp"
 #include "calib/study/parameter.hpp"
 #include "calib/study/runs.hpp"
 #include "calib/study/sensitivity.hpp"
+#include "calib/study/stats_fields.hpp"
 #include "calib/study/sweep.hpp"
 #include "dem/error.hpp"
 #include "dem/mix.hpp"
@@ -249,6 +251,42 @@ TEST(StudyTinyDem, SweepShapePhysicsPackingReuseAndWorkerIndependence) {
   }
   EXPECT_EQ(st::sweep_table(b).render(), table.render());
   fs::remove_all(dir);
+}
+
+// The field table of PointStats keeps the column names of issue 6 (CSV, JSON, HDF5) and converts to
+// the display units exactly as the hand-written tables did (MPa = Pa / 1e6, GPa = Pa / 1e9).
+TEST(StudyStatsFields, KeepTheIssue6NamesAndConvertToDisplayUnits) {
+  std::vector<std::string> header;
+  st::append_header(header, st::sweep_columns());
+  EXPECT_EQ(header, (std::vector<std::string>{"mean_peak_stress_mpa", "sdev_peak_stress_mpa", "mean_strain_at_peak",
+                                              "sdev_strain_at_peak", "mean_young_modulus_gpa", "sdev_young_modulus_gpa",
+                                              "mean_poisson_ratio", "mean_broken_tension", "mean_broken_shear",
+                                              "tension_fraction", "ok_runs", "runs"}));
+  st::PointStats s;
+  s.runs = 3;
+  s.ok_runs = 1;
+  s.mean_peak_pa = 24.5e6;
+  s.sdev_peak_pa = std::nan("");  // one ok run: undefined
+  s.mean_young_modulus_pa = 31.7e9;
+  s.tension_fraction = 0.625;
+  std::vector<std::string> cells;
+  st::append_cells(cells, st::sweep_columns(), s);
+  ASSERT_EQ(cells.size(), header.size());
+  EXPECT_EQ(cells[0], st::csv_number(24.5e6 / 1e6));
+  EXPECT_EQ(cells[1], "nan");
+  EXPECT_EQ(cells[4], st::csv_number(31.7e9 / 1e9));
+  EXPECT_EQ(cells[9], "0.625");
+  EXPECT_EQ(cells[10], "1");
+  EXPECT_EQ(cells[11], "3");
+  // HDF5 datasets: SI names; `runs` is only a CSV column.
+  std::vector<std::string> h5;
+  for (const auto& f : st::convergence_columns()) h5.push_back(f.h5_attr());
+  EXPECT_EQ(h5, (std::vector<std::string>{"mean_particles", "mean_bonds", "mean_peak_stress_pa", "sdev_peak_stress_pa",
+                                          "mean_young_modulus_pa", "sdev_young_modulus_pa", "mean_poisson_ratio",
+                                          "mean_strain_at_peak", "mean_broken_tension", "mean_broken_shear",
+                                          "tension_fraction"}));
+  EXPECT_TRUE(dem::schema::find(st::point_stats_fields(), "runs")->has(dem::schema::kNoH5));
+  EXPECT_THROW((void)st::stats_columns({"mean_peak_stress_mpa"}), std::logic_error);  // display key, not SI key
 }
 
 }  // namespace
