@@ -23,11 +23,11 @@ ntasks=$((SEEDS * $(echo "$VALUES" | tr ',' '\n' | wc -l)))
 args=(sweep --mix "Crushed N" --seeds "$SEEDS" --size-mm 50 --particles "$PARTICLES" --param bond_strength_mpa
       --values "$VALUES" --cache-dir "$OUT/cache" --quiet --json)
 echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg); $ntasks tasks of $PARTICLES particles"
-"$DEMCAL" "${args[@]}" --out "$OUT/warm" --threads "$W" >/dev/null  # packings into the cache
+"$DEMCAL" "${args[@]}" --out "$OUT/warm" --workers "$W" --threads 1 >/dev/null  # packings into the cache
 effs=()
 for i in $(seq 1 "$REPEAT"); do
   t0=$(date +%s.%N)
-  "$DEMCAL" "${args[@]}" --out "$OUT/local$i" --threads "$W" >"$OUT/local$i.json"
+  "$DEMCAL" "${args[@]}" --out "$OUT/local$i" --workers "$W" --threads 1 >"$OUT/local$i.json"
   t1=$(date +%s.%N)
   "${MPIRUN[@]}" -n $((W + 1)) "$DEMCAL" "${args[@]}" --out "$OUT/mpi$i" --executor mpi >"$OUT/mpi$i.json"
   t2=$(date +%s.%N)
