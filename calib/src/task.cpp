@@ -244,7 +244,8 @@ void run_standin(const UcsTask& t, const dem::Packing& packing, UcsOutcome& out)
     return;
   }
   const double f = 1.0 + law.packing_spread * standin_packing_factor(packing);
-  const double strength = std::pow(b.tensile_strength_pa / law.reference_bond_pa, law.exponent);
+  const double bond_ratio = b.tensile_strength_pa / law.reference_bond_pa;
+  const double strength = std::pow(bond_ratio, law.exponent);
   const double rho = b.cohesion_pa / b.tensile_strength_pa / law.reference_cohesion_ratio;
   const double kappa = b.stiffness_ratio / law.reference_stiffness_ratio;
   // The compressive law for a test whose strength is compressive, else the tensile one; E and nu
@@ -260,7 +261,7 @@ void run_standin(const UcsTask& t, const dem::Packing& packing, UcsOutcome& out)
                              std::pow(kappa, law.young_ratio_exponent) * f;
     if (dem::schema::find(results, "poisson_ratio"))
       out.poisson_ratio = law.reference_poisson * std::pow(kappa, law.poisson_ratio_exponent) *
-                          std::pow(b.tensile_strength_pa / law.reference_bond_pa, law.poisson_strength_exponent) * f;
+                          std::pow(bond_ratio, law.poisson_strength_exponent) * f;
   });
   out.ok = std::isfinite(out.peak_stress_pa) && out.peak_stress_pa > 0.0 && std::isfinite(out.young_modulus_pa);
   out.peak_found = out.ok;
