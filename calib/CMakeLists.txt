@@ -6,6 +6,7 @@ add_subdirectory(plot)
 add_library(demcal_calib
   src/task.cpp
   src/task_fields.cpp
+  src/calibration_fields.cpp
   src/executor.cpp
   src/mpi_executor.cpp
   src/search.cpp

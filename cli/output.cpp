@@ -51,14 +51,6 @@ std::string count_of(std::size_t count, const std::string& noun, const std::stri
   return std::to_string(count) + " " + (count == 1 ? noun : plural.empty() ? noun + "s" : plural);
 }
 
-std::string sdev_text(double v, std::size_t samples, int digits) {
-  return samples < 2 || !std::isfinite(v) ? std::string("\u2013") : fixed(v, digits);
-}
-
-nlohmann::json sdev_json(double v, std::size_t samples) {
-  return samples < 2 || !std::isfinite(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
-}
-
 // Measurement-sphere profile as JSON (MPa, mm), tension positive.
 nlohmann::json profile_json(const dem::lab::StressProfile& p, const char* line) {
   nlohmann::json spheres = nlohmann::json::array();

@@ -57,9 +57,4 @@ using dem::text::PercentStyle;
 /// "1 evaluation", "2 evaluations": `count` and the noun, plural unless count == 1.
 [[nodiscard]] std::string count_of(std::size_t count, const std::string& noun, const std::string& plural = {});
 
-/// A standard deviation for a table: an en dash when it is undefined (fewer than two samples), else fixed.
-[[nodiscard]] std::string sdev_text(double v, std::size_t samples, int digits);
-/// ... and for JSON: null when undefined.
-[[nodiscard]] nlohmann::json sdev_json(double v, std::size_t samples);
-
 }  // namespace demcal::cli

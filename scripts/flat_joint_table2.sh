@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Both strengths calibrated at once with the flat joint (issue 12 part 5, docs/validation/flat_joint.md):
 # `demcal calibrate-properties --bond-model flat-joint` on the Table 2 mixes at coarse resolution, 2 seeds.
-# Targets: UCS = fc (Gyurko & Nemes Table 2), direct tension = fc / 10, E = Eurocode 2 Ecm and nu = 0.2
-# from datasets/lab_table2_ec2.csv (derived, not measured). Tolerances: strengths 5 %, E 5 %, nu 5 %.
+# Targets: UCS = fc (Gyurko & Nemes Table 2), direct tension = fc / 10 (TENSILE=fc10, the default) or the lab
+# table's tensile_mpa (TENSILE=lab: Eurocode 2 fctm), E = Eurocode 2 Ecm and nu = 0.2 from
+# datasets/lab_table2_ec2.csv (derived, not measured). Tolerances: strengths 5 %, E 5 %, nu 5 %.
 # Flat-joint microstructure held fixed (Potyondy 2012 style, the set of scripts/flat_joint_coarse.sh):
 # phi 35 deg, mu 0.7, 10 % slit contacts; the calibration moves E*, kn/ks, sigma_c and c.
 #   warm: each mix starts from the previous mix's calibrated parameters, strengths scaled by the fc ratio and
@@ -47,19 +48,21 @@ IFS=',' read -ra list <<< "$mixes"
 for mix in "${list[@]}"; do
   tag=$(echo "$mix" | tr 'A-Z ' 'a-z_')
   f="$out/${tag}_${mode}"
-  read -r fc E <<< "$(awk -F, -v m="$mix" '$1 == m {print $2, $6}' datasets/lab_table2_ec2.csv)"
+  read -r fc E fctm <<< "$(awk -F, -v m="$mix" '$1 == m {print $2, $6, $3}' datasets/lab_table2_ec2.csv)"
   [ -n "$fc" ] || { echo "no lab row for $mix" >&2; exit 2; }
-  ten=$(python3 -c "print(round($fc / 10, 4))")
+  if [ "${TENSILE:-fc10}" = lab ]; then ten=$fctm; else ten=$(python3 -c "print(round($fc / 10, 4))"); fi
   start=""
   if [ "$mode" = warm ]; then
     if [ -z "$prev" ]; then
       read -r s r e k <<< "$ANCHOR"
     else
-      read -r s r e k <<< "$(python3 - "$prev.json" "$fc" "$E" "$prev_fc" "$prev_E" <<'PY'
+      read -r s r e k <<< "$(python3 - "$prev.json" "$fc" "$E" "$ten" "$prev_fc" "$prev_E" "$prev_ten" <<'PY'
 import json, sys
-j = json.load(open(sys.argv[1])); fc, E, pfc, pE = map(float, sys.argv[2:])
-print(j["tensile_strength_mpa"] * fc / pfc, j["cohesion_mpa"] / j["tensile_strength_mpa"],
-      j["modulus_gpa"] * E / pE, j["stiffness_ratio"])
+# sigma_t ~ sigma_c and UCS ~ (sigma_c c)^0.5 (the command's prior): both targets' ratios to the previous mix
+j = json.load(open(sys.argv[1])); fc, E, ten, pfc, pE, pten = map(float, sys.argv[2:])
+s = j["tensile_strength_mpa"] * ten / pten
+c = j["cohesion_mpa"] * (fc / pfc) ** 2 / (ten / pten)
+print(s, c / s, j["modulus_gpa"] * E / pE, j["stiffness_ratio"])
 PY
 )"
     fi
@@ -82,5 +85,5 @@ print(f"  converged {j['converged']}, {j['total_evaluations']} evaluations ({', 
       f"E {j['young_modulus_gpa']:.2f} GPa, nu {j['poisson_ratio']:.3f}; E* {j['modulus_gpa']:.2f} GPa, kn/ks {j['stiffness_ratio']:.3f}, "
       f"sigma_c {j['tensile_strength_mpa']:.3f}, c {j['cohesion_mpa']:.3f} MPa")
 PY
-  prev="$f"; prev_fc="$fc"; prev_E="$E"
+  prev="$f"; prev_fc="$fc"; prev_E="$E"; prev_ten="$ten"
 done

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "calib/history.hpp"
 
+#include <span>
+
 #include <cmath>
 
 #include <nlohmann/json.hpp>
 
+#include "calib/calibration_fields.hpp"
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/schema_h5.hpp"
@@ -24,15 +27,11 @@ std::vector<std::int64_t> flags(const std::vector<bool>& v) { return {v.begin(),
 
 void save_history(const std::filesystem::path& path, const History& h) {
   const std::size_t n = h.records.size(), k = h.seeds;
-  std::vector<double> sigma, mean, rel, wall, peak, run_s, gen_s, pgen_s;
+  std::vector<double> peak, run_s, gen_s, pgen_s;
   std::vector<std::int64_t> ok, cached;
   std::vector<std::string> messages;
   for (const auto& r : h.records) {
     DEM_ASSERT(r.peak_pa.size() == k && r.run_ok.size() == k && r.messages.size() == k, "record size != seeds");
-    sigma.push_back(r.sigma_pb_pa);
-    mean.push_back(r.mean_peak_pa);
-    rel.push_back(r.rel_error);
-    wall.push_back(r.wall_seconds);
     peak.insert(peak.end(), r.peak_pa.begin(), r.peak_pa.end());
     run_s.insert(run_s.end(), r.run_seconds.begin(), r.run_seconds.end());
     gen_s.insert(gen_s.end(), r.genesis_seconds.begin(), r.genesis_seconds.end());
@@ -49,21 +48,12 @@ void save_history(const std::filesystem::path& path, const History& h) {
     dem::io::write_root_attrs(root, std::string(kHistorySchema), h.command_line);
     h5::write_attr(root, "format", std::string(kHistoryFormat));  // alias of schema (files before issue 17)
     h5::write_attr(root, "version", kHistoryVersion);
-    h5::write_attr(root, "inputs", h.inputs);
     h5::write_attr(root, "git_rev", DEMCAL_GIT_REV);  // alias of git_revision (files before issue 17)
-    h5::write_attr(root, "mix", h.mix);
-    h5::write_attr(root, "target_pa", h.target_pa);
-    h5::write_attr(root, "tolerance", h.tolerance);
-    h5::write_attr(root, "seeds", static_cast<std::int64_t>(k));
-    h5::write_attr(root, "status", h.status);
-    h5::write_attr(root, "message", h.message);
+    dem::io::write_attrs(root, history_fields(), h);
     h5::Handle g = h5::create_group(root, "evaluations");
     const hid_t e = g.id();
     h5::write_attr(e, "count", static_cast<std::int64_t>(n));
-    h5::write_vector(e, "sigma_pb_pa", std::span<const double>(sigma), "Pa");
-    h5::write_vector(e, "mean_peak_pa", std::span<const double>(mean), "Pa");
-    h5::write_vector(e, "rel_error", std::span<const double>(rel), "");
-    h5::write_vector(e, "wall_seconds", std::span<const double>(wall), "s");
+    dem::io::write_columns(e, evaluation_fields(), std::span<const EvaluationRecord>(h.records), true);
     h5::write_matrix(e, "peak_pa", peak, n, k, "Pa");
     h5::write_matrix(e, "run_seconds", run_s, n, k, "s");
     h5::write_matrix(e, "genesis_seconds", gen_s, n, k, "s");
@@ -86,22 +76,13 @@ History load_history(const std::filesystem::path& path) {
     throw dem::InputError(path.string() + ": history schema version " + std::to_string(v) + ", this build reads " +
                           std::to_string(kHistoryVersion));
   History h;
-  h.inputs = h5::read_attr_string(root, "inputs");
-  h.mix = h5::read_attr_string(root, "mix");
-  h.target_pa = h5::read_attr_double(root, "target_pa");
-  h.tolerance = h5::read_attr_double(root, "tolerance");
-  h.seeds = static_cast<std::size_t>(h5::read_attr_int(root, "seeds"));
-  h.status = h5::read_attr_string(root, "status");
-  h.message = h5::read_attr_string(root, "message");
+  dem::io::read_attrs(root, history_fields(), h, path.string());
   if (h5::has_attr(root, "command_line")) h.command_line = h5::read_attr_string(root, "command_line");
   h5::Handle g = h5::open_group(root, "evaluations");
   const hid_t e = g.id();
   const auto n = static_cast<std::size_t>(h5::read_attr_int(e, "count"));
   const std::size_t k = h.seeds;
-  const auto sigma = h5::read_vector(e, "sigma_pb_pa");
-  const auto mean = h5::read_vector(e, "mean_peak_pa");
-  const auto rel = h5::read_vector(e, "rel_error");
-  const auto wall = h5::read_vector(e, "wall_seconds");
+  dem::io::read_columns(e, evaluation_fields(), h.records, n, path.string() + ": evaluations");
   auto matrix = [&](const char* name) {
     auto m = h5::read_vector(e, name);
     if (m.size() != n * k) throw dem::InputError(path.string() + ": evaluations/" + name + " has the wrong size");
@@ -114,15 +95,10 @@ History load_history(const std::filesystem::path& path) {
   const auto ok = h5::read_vector_int(e, "run_ok");
   const auto cached = h5::read_vector_int(e, "packing_from_cache");
   const auto messages = h5::read_strings(e, "messages");
-  if (sigma.size() != n || mean.size() != n || rel.size() != n || wall.size() != n || ok.size() != n * k ||
-      cached.size() != n * k || messages.size() != n * k)
+  if (ok.size() != n * k || cached.size() != n * k || messages.size() != n * k)
     throw dem::InputError(path.string() + ": evaluation datasets disagree in length");
   for (std::size_t i = 0; i < n; ++i) {
-    EvaluationRecord r;
-    r.sigma_pb_pa = sigma[i];
-    r.mean_peak_pa = mean[i];
-    r.rel_error = rel[i];
-    r.wall_seconds = wall[i];
+    EvaluationRecord& r = h.records[i];
     for (std::size_t j = 0; j < k; ++j) {
       const std::size_t q = i * k + j;
       r.peak_pa.push_back(peak[q]);
@@ -133,7 +109,6 @@ History load_history(const std::filesystem::path& path) {
       r.genesis_seconds.push_back(gen_s[q]);
       r.packing_genesis_seconds.push_back(pgen_s[q]);
     }
-    h.records.push_back(std::move(r));
   }
   return h;
 }

@@ -10,7 +10,7 @@ namespace s = dem::schema;
 using O = UcsOutcome;
 constexpr unsigned kRun = s::kNoToml | s::kNoCheck;
 
-const std::array<s::Field<O>, 19> kOutcome{{
+const auto kOutcome = std::to_array<s::Field<O>>({
     {.group = "", .key = "ok", .unit = "", .range = s::any(), .doc = "1: the run gave a positive peak", .flags = kRun,
      DEM_SCHEMA_MEMBER(O, ok)},
     {.group = "", .key = "message", .unit = "", .range = s::any(), .doc = "why it failed, or a warning", .flags = kRun,
@@ -51,11 +51,11 @@ const std::array<s::Field<O>, 19> kOutcome{{
      DEM_SCHEMA_MEMBER(O, ucs_seconds)},
     {.group = "", .key = "wall_seconds", .unit = "s", .range = s::any(), .doc = "the whole task", .flags = kRun,
      DEM_SCHEMA_MEMBER(O, wall_seconds)},
-}};
+});
 
 using L = StandInLaw;
 constexpr unsigned kLaw = s::kNoToml | s::kNoH5 | s::kNoCheck;  // StandInLaw::validate() checks
-const std::array<s::Field<L>, 19> kStandIn{{
+const auto kStandIn = std::to_array<s::Field<L>>({
     {.group = "", .key = "reference_bond_pa", .unit = "Pa", .range = s::any(), .doc = "sigma_pb of the reference peak",
      .flags = kLaw, DEM_SCHEMA_MEMBER(L, reference_bond_pa)},
     {.group = "", .key = "reference_peak_pa", .unit = "Pa", .range = s::any(), .doc = "mean peak at the reference",
@@ -94,7 +94,7 @@ const std::array<s::Field<L>, 19> kStandIn{{
      DEM_SCHEMA_MEMBER(L, delay_s)},
     {.group = "", .key = "particles", .unit = "1", .range = s::any(), .doc = "size of the synthetic packing",
      .flags = kLaw, DEM_SCHEMA_MEMBER(L, particles)},
-}};
+});
 
 }  // namespace
 

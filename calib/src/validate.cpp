@@ -15,6 +15,7 @@
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/io/schema_h5.hpp"
+#include "dem/schema/records.hpp"
 #include "estimator/dataset.hpp"
 #include "estimator/descriptors.hpp"
 
@@ -153,8 +154,10 @@ std::vector<std::string> ValidateSpec::validate() const {
   if (lab.rows.empty()) e.push_back("lab table: no rows");
   if (mixes.size() != lab.rows.size() || pb_strength_pa.size() != lab.rows.size())
     e.push_back("one mix and one sigma_pb per lab row");
-  for (std::size_t i = 0; i < mixes.size() && i < pb_strength_pa.size(); ++i) {
-    for (auto& m : batch_problems(mixes[i], seeds, dem::with_bond_strength(material, pb_strength_pa[i]), genesis))
+  if (!mix_materials.empty() && mix_materials.size() != lab.rows.size()) e.push_back("one material per lab row, or none");
+  for (std::size_t i = 0; i < mixes.size() && i < pb_strength_pa.size() && (mix_materials.empty() || i < mix_materials.size());
+       ++i) {
+    for (auto& m : batch_problems(mixes[i], seeds, dem::with_bond_strength(material_of(i), pb_strength_pa[i]), genesis))
       e.push_back(mixes[i].name + ": " + m);
     if (!(pb_strength_pa[i] > 0.0)) e.push_back(mixes[i].name + ": sigma_pb must be > 0");
   }
@@ -174,7 +177,7 @@ std::vector<UcsTask> ValidateSpec::tasks() const {
     for (const LabTest test : tests) {
       UcsTask t = task_for_mix(mixes[i]);
       t.genesis = genesis;
-      t.material = dem::with_bond_strength(material, pb_strength_pa[i]);  // the bond model passes through
+      t.material = dem::with_bond_strength(material_of(i), pb_strength_pa[i]);  // the bond model passes through
       t.test = test;
       t.cache_dir = cache_dir;
       t.backend = backend;
@@ -286,6 +289,23 @@ std::string analysis_csv(const ValidateSpec& spec, const ValidateReport& rep, La
   // The base-model columns are not candidates in discover; their copies are.
   csv << "name,aggregate,grading,density_kg_m3,fc_mpa,pb_strength_mpa,sigma_pb_mpa,lab_fc_mpa,mix_density_kg_m3,"
          "mix_aggregate,mix_grading,bond_model";
+  // Per-mix micro-parameters as candidates; a column equal to an earlier one in every mix (E_c = E_bar = E*
+  // when a calibration moves them together) adds no candidate and is left out.
+  std::vector<std::string> keys;
+  for (const auto& k : spec.mix_material_keys) {
+    auto same = [&](const std::string& other) {
+      for (std::size_t i = 0; i < spec.mixes.size(); ++i)
+        if (dem::schema::get_material_value(spec.material_of(i), k) != dem::schema::get_material_value(spec.material_of(i), other))
+          return false;
+      return true;
+    };
+    if (std::none_of(keys.begin(), keys.end(), same)) keys.push_back(k);
+  }
+  for (const auto& k : keys) {
+    std::string column = k;
+    std::replace(column.begin(), column.end(), '.', '_');
+    csv << ',' << column;
+  }
   for (const auto& n : fraction_names) csv << ',' << n;
   csv << '\n';
   for (const auto& c : rep.comparisons) {
@@ -299,6 +319,7 @@ std::string analysis_csv(const ValidateSpec& spec, const ValidateReport& rep, La
         << ',' << fc_mpa << ',' << spec.pb_strength_pa[i] / kMPa << ',' << spec.pb_strength_pa[i] / kMPa << ',' << fc_mpa
         << ',' << m.density_kg_m3 << ',' << dem::to_string(m.aggregate) << ',' << dem::to_string(m.grading) << ','
         << spec.bond_model;
+    for (const auto& k : keys) csv << ',' << dem::schema::get_material_value(spec.material_of(i), k).value_or(std::nan(""));
     // The mix's fractions in the first mix's sieve layout (0 where it has none).
     for (const auto& f0 : spec.mixes.front().fractions) {
       double share = 0.0;

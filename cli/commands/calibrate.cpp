@@ -11,6 +11,7 @@
 #include "../validators.hpp"
 #include "../output.hpp"
 #include "calib/calibrate.hpp"
+#include "calib/calibration_fields.hpp"
 #include "calib/curve_plots.hpp"
 #include "dem/error.hpp"
 #include "calib/executor.hpp"
@@ -19,6 +20,7 @@
 #include "dem/io/packing_io.hpp"
 #include "dem/mix.hpp"
 #include "dem/random.hpp"
+#include "dem/schema/json.hpp"
 
 namespace demcal::cli {
 namespace {
@@ -36,8 +38,6 @@ struct CalibrateArgs {
   std::string command_line;  ///< recorded in the history file
   CalibArgs common;
 };
-
-json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string signed_pct(double fraction) {
   if (!std::isfinite(fraction)) return "n/a";
@@ -134,42 +134,20 @@ int run_calibrate(const CalibrateArgs& a, calib::Executor& executor) {
   }
 
   if (a.json) {
+    namespace s = dem::schema;
+    json j = json::object();
+    s::to_display_json(calib::calibration_result_fields(), r, j);
     json evals = json::array();
-    for (const auto& e : r.history)
-      evals.push_back({{"sigma_pb_mpa", e.sigma_pb_pa / kMPa}, {"simulated_mpa", jnum(e.mean_peak_pa / kMPa)},
-                       {"rel_error", jnum(e.rel_error)}, {"ok_runs", e.ok_runs()}, {"wall_seconds", e.wall_seconds},
-                       {"replayed", e.replayed}});
-    print_json({{"mix", r.mix},
-                {"target_mpa", r.target_pa / kMPa},
-                {"tolerance", r.tolerance},
-                {"pb_strength_mpa", r.pb_strength_pa / kMPa},
-                {"simulated_mpa", jnum(r.simulated_pa / kMPa)},
-                {"rel_error", jnum(r.rel_error)},
-                {"converged", r.converged},
-                {"status", std::string(calib::to_string(r.status))},
-                {"message", r.message},
-                {"evaluations", r.evaluations},
-                {"ucs_runs", r.ucs_runs},
-                {"failed_runs", r.failed_runs},
-                {"new_evaluations", r.new_evaluations},
-                {"replayed_evaluations", r.replayed_evaluations},
-                {"seeds", r.seeds},
-                {"first_seed", o.spec.first_seed},
-                {"bond_sdev_fraction", o.spec.material.bond.tensile_sdev_fraction},
-                {"method", std::string(calib::to_string(r.method))},
-                {"start", calib::to_string(r.start)},
-                {"start_pb_strength_mpa", r.start_pb_strength_pa / kMPa},
-                {"resolution", a.common.particles > 0 ? std::to_string(static_cast<long long>(a.common.particles)) + " particles"
-                                                      : a.common.resolution},
-                {"backend", a.common.backend},
-                {"wall_seconds", r.wall_seconds},
-                {"dem_wall_seconds", r.dem_wall_seconds},
-                {"packings_generated", r.packings_generated},
-                {"genesis_seconds", r.genesis_seconds},
-                {"repack_seconds_saved", r.repack_seconds_saved},
-                {"history", r.history_path.string()},
-                {"cache_dir", o.spec.cache_dir.string()},
-                {"history_evaluations", evals}});
+    for (const auto& e : r.history) evals.push_back(s::display_json(calib::evaluation_fields(), e));
+    j["history_evaluations"] = evals;
+    // the options behind the result (not part of CalibrationResult)
+    j["first_seed"] = o.spec.first_seed;
+    j["bond_sdev_fraction"] = o.spec.material.bond.tensile_sdev_fraction;
+    j["resolution"] = a.common.particles > 0 ? std::to_string(static_cast<long long>(a.common.particles)) + " particles"
+                                             : a.common.resolution;
+    j["backend"] = a.common.backend;
+    j["cache_dir"] = o.spec.cache_dir.string();
+    print_json(j);
   } else {
     std::cout << r.mix << ": sigma_pb = " << fixed(r.pb_strength_pa / kMPa, 3) << " MPa gives "
               << (std::isfinite(r.simulated_pa) ? fixed(r.simulated_pa / kMPa, 3) + " MPa" : std::string("no usable run"))

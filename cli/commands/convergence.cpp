@@ -11,8 +11,6 @@
 namespace demcal::cli {
 namespace {
 
-using dem::units::kGPa;
-using dem::units::kMPa;
 
 struct ConvergenceArgs {
   StudyArgs common;
@@ -85,16 +83,16 @@ int run_convergence_command(const ConvergenceArgs& a, const std::string& command
     j["rows"] = rows;
     print_json(j);
   } else {
+    namespace st = calib::study;
     TextTable t;
-    t.header = {"level", "particles", "peak MPa", "sdev MPa", "E GPa", "sdev GPa", "nu", "tension share",
-                "peak change %", "E change %", "ok"};
+    t.header = {"level"};
+    st::append_text_header(t.header, st::convergence_text_columns());
+    t.header.insert(t.header.end(), {"peak change %", "E change %", "ok"});
     for (const auto& row : r.rows) {
-      const auto& s = row.stats;
-      t.rows.push_back({row.level.label, fixed(s.mean_particles, 0), fixed(s.mean_peak_pa / kMPa, 3),
-                        sdev_text(s.sdev_peak_pa / kMPa, s.ok_runs, 3), fixed(s.mean_young_modulus_pa / kGPa, 2),
-                        sdev_text(s.sdev_young_modulus_pa / kGPa, s.ok_runs, 2), fixed(s.mean_poisson_ratio, 3),
-                        fixed(s.tension_fraction, 3), pct(row.peak_change, kPct), pct(row.modulus_change, kPct),
-                        std::to_string(s.ok_runs) + "/" + std::to_string(s.runs)});
+      std::vector<std::string> cells{row.level.label};
+      st::append_text_cells(cells, st::convergence_text_columns(), row.stats);
+      cells.insert(cells.end(), {pct(row.peak_change, kPct), pct(row.modulus_change, kPct), st::ok_of_runs(row.stats)});
+      t.rows.push_back(std::move(cells));
     }
     std::cout << t.render() << "spread across the levels: strength " << pct(r.peak_spread, kPct) << " %, modulus "
               << pct(r.modulus_spread, kPct) << " %\n"

@@ -9,11 +9,13 @@
 
 #include "../commands.hpp"
 #include "../output.hpp"
+#include "calib/calibration_fields.hpp"
 #include "calib/savings.hpp"
 #include "calib_args.hpp"
 #include "data_option.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/mix.hpp"
+#include "dem/schema/json.hpp"
 
 namespace demcal::cli {
 namespace {
@@ -77,18 +79,17 @@ int run_savings(const SavingsArgs& a, calib::Executor& executor) {
       json cold = json::array();
       for (const auto& c : m.cold) cold.push_back({{"evaluations", c.evaluations}, {"converged", c.converged},
                                                    {"start_pb_strength_mpa", c.start_pb_strength_pa / kMPa}});
-      mixes.push_back({{"mix", m.mix.name},
-                       {"target_mpa", m.warm.target_pa / kMPa},
-                       {"pb_strength_mpa", m.warm.pb_strength_pa / kMPa},
-                       {"simulated_mpa", m.warm.simulated_pa / kMPa},
-                       {"rel_error", m.warm.rel_error},
-                       {"converged", m.warm.converged},
-                       {"warm_evaluations", m.warm.evaluations},
-                       {"warm_start_pb_strength_mpa", m.warm.start_pb_strength_pa / kMPa},
-                       {"warm_wall_seconds", m.warm.wall_seconds},
-                       {"warm_evaluation_seconds", m.warm.dem_wall_seconds},
-                       {"refit_evaluations", m.refit ? json(m.refit->evaluations) : json(nullptr)},
-                       {"cold", cold}});
+      static const auto result_cols = calib::calibration_result_columns(
+          {"target_pa", "pb_strength_pa", "simulated_pa", "rel_error", "converged"});
+      json row = dem::schema::display_json(dem::schema::Table<calib::CalibrationResult>(result_cols), m.warm);
+      row["mix"] = m.mix.name;
+      row["warm_evaluations"] = m.warm.evaluations;
+      row["warm_start_pb_strength_mpa"] = m.warm.start_pb_strength_pa / kMPa;
+      row["warm_wall_seconds"] = m.warm.wall_seconds;
+      row["warm_evaluation_seconds"] = m.warm.dem_wall_seconds;
+      row["refit_evaluations"] = m.refit ? json(m.refit->evaluations) : json(nullptr);
+      row["cold"] = cold;
+      mixes.push_back(std::move(row));
     }
     json paths = json::array();
     for (const auto& f : files) paths.push_back(f.string());

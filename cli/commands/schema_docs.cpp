@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 
+#include "calib/calibration_fields.hpp"
 #include "calib/study/stats_fields.hpp"
 #include "commands.hpp"
 #include "dem/error.hpp"
@@ -31,7 +32,8 @@ void add_schema_docs_command(CLI::App& app, CommandContext& ctx) {
     std::error_code ec;
     if (!std::filesystem::is_directory(*out, ec)) throw dem::InputError("--out: '" + out->string() + "' is not a folder");
     write_page(*out / "configuration.md", dem::schema::configuration_page());
-    write_page(*out / "hdf5_schema.md", dem::schema::hdf5_page() + calib::study::study_tables_doc());
+    write_page(*out / "hdf5_schema.md",
+               dem::schema::hdf5_page() + calib::study::study_tables_doc() + calib::calibration_history_doc());
     ctx.exit_code = 0;
   });
 }

@@ -11,7 +11,6 @@
 namespace demcal::cli {
 namespace {
 
-using dem::units::kMPa;
 
 struct SensitivityArgs {
   StudyArgs common;
@@ -117,9 +116,9 @@ int run_sensitivity_command(const SensitivityArgs& a, bool params_given, const s
                         pct(at(3).peak_change, kPct), pct(at(4).peak_change, kPct), pct(at(4).strain_change, kPct),
                         pct(at(4).modulus_change, kPct), pct(e.peak_swing, kPct)});
     }
-    std::cout << "initial: peak " << fixed(r.initial.mean_peak_pa / kMPa, 3) << " MPa +- "
-              << sdev_text(r.initial.sdev_peak_pa / kMPa, r.initial.ok_runs, 3) << " (" << r.initial.ok_runs << "/" << r.initial.runs
-              << " runs)\n"
+    const auto peak = calib::study::stats_columns({"mean_peak_pa", "sdev_peak_pa"});
+    std::cout << "initial: " << peak[0].label << " " << dem::schema::table_cell(peak[0], r.initial) << " +- "
+              << dem::schema::table_cell(peak[1], r.initial) << " " << peak[0].shown_unit() << " (" << calib::study::ok_of_runs(r.initial) << " runs)\n"
               << t.render() << r.runs.size() << " UCS runs (" << r.failed_runs() << " failed), " << r.packings_generated
               << " packings generated, " << fixed(r.wall_seconds, 1) << " s\n"
               << "wrote " << files.csv.string() << ", " << files.extra_csv.string() << ", " << files.h5.string()

@@ -27,6 +27,7 @@
 #include "dem/io/packing_io.hpp"
 #include "dem/mix.hpp"
 #include "dem/resources.hpp"
+#include "dem/schema/json.hpp"
 #include "dem/units.hpp"
 #include "executor_args.hpp"
 
@@ -209,16 +210,10 @@ inline nlohmann::json study_json(const std::string& command, const calib::study:
 }
 
 /// Columns of a PointStats as JSON (point_stats_fields(): display keys and units, MPa, GPa): NaN is
-/// null, and so is a standard deviation below two ok runs.
+/// null, and so is a standard deviation below two ok runs (NaN there).
 inline nlohmann::json stats_json(const calib::study::StatsColumns& cols, const calib::study::PointStats& s) {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& f : cols) {
-    const dem::schema::Value v = dem::schema::display_value(f, s);
-    const std::string key(f.shown_key());
-    if (const auto* u = std::get_if<std::uint64_t>(&v)) j[key] = *u;
-    else if (calib::study::is_spread(f)) j[key] = sdev_json(dem::schema::as_double(v), s.ok_runs);
-    else j[key] = json_number(dem::schema::as_double(v));
-  }
+  dem::schema::to_display_json(dem::schema::Table<calib::study::PointStats>(cols), s, j);
   return j;
 }
 

@@ -11,9 +11,6 @@
 namespace demcal::cli {
 namespace {
 
-using dem::units::kGPa;
-using dem::units::kMPa;
-
 struct SweepArgs {
   StudyArgs common;
   std::string param, values;
@@ -83,15 +80,16 @@ int run_sweep_command(const SweepArgs& a, const std::string& command_line, calib
     j["rows"] = rows;
     print_json(j);
   } else {
+    namespace st = calib::study;
     TextTable t;
-    t.header = {std::string(r.parameter->name), "peak MPa", "sdev MPa", "strain at peak", "E GPa", "nu",
-                "tension share", "ok"};
+    t.header = {std::string(r.parameter->name)};
+    st::append_text_header(t.header, st::sweep_text_columns());
+    t.header.emplace_back("ok");
     for (const auto& row : r.rows) {
-      const auto& s = row.stats;
-      t.rows.push_back({calib::study::csv_number(row.value), fixed(s.mean_peak_pa / kMPa, 3),
-                        sdev_text(s.sdev_peak_pa / kMPa, s.ok_runs, 3), fixed(s.mean_strain_at_peak, 5),
-                        fixed(s.mean_young_modulus_pa / kGPa, 2), fixed(s.mean_poisson_ratio, 3),
-                        fixed(s.tension_fraction, 3), std::to_string(s.ok_runs) + "/" + std::to_string(s.runs)});
+      std::vector<std::string> cells{st::csv_number(row.value)};
+      st::append_text_cells(cells, st::sweep_text_columns(), row.stats);
+      cells.push_back(st::ok_of_runs(row.stats));
+      t.rows.push_back(std::move(cells));
     }
     std::cout << t.render() << r.runs.size() << " UCS runs (" << r.failed_runs() << " failed), "
               << r.packings_generated << " packings generated, " << fixed(r.wall_seconds, 1) << " s\n"

@@ -18,6 +18,7 @@
 #include "dem/error.hpp"
 #include "dem/io/h5.hpp"
 #include "dem/mix.hpp"
+#include "dem/schema/records.hpp"
 #include "estimator/model.hpp"
 
 namespace demcal::cli {
@@ -34,20 +35,48 @@ struct ValidateArgs {
   std::string command_line;
 };
 
-// sigma_pb per mix from a calibrated CSV (name or mix, pb_strength_mpa).
-std::vector<double> calibrated_pb(const std::filesystem::path& path, const std::vector<dem::Mix>& mixes) {
+/// What a calibrated CSV gives per mix: sigma_pb and, in columns named by the TOML name of a material
+/// parameter ("flat_joint.cohesion_mpa", "flat_joint.effective_modulus_gpa"), the micro-parameters the
+/// calibration moved besides it.
+struct Calibrated {
+  std::vector<double> pb_pa;
+  std::vector<dem::MaterialParams> materials;  ///< empty without material columns
+  std::vector<std::string> keys;               ///< the material columns
+};
+
+// Every number checked with file, line and column; a dotted column that names no parameter is an error.
+Calibrated read_calibrated(const std::filesystem::path& path, const std::vector<dem::Mix>& mixes,
+                           const dem::MaterialParams& base) {
   const dem::CsvTable t = dem::read_csv(path);
   auto name = t.column("name");
   if (!name) name = t.column("mix");
   if (!name) throw dem::InputError(dem::location(path, t.header_line, "name") + ": --calibrated needs a name (or mix) column");
   const std::size_t pb = t.require_column("pb_strength_mpa");
-  std::vector<double> out;
+  std::vector<std::size_t> material_cols;
+  Calibrated out;
+  for (std::size_t c = 0; c < t.header.size(); ++c) {
+    if (t.header[c].find('.') == std::string::npos) continue;  // other columns (aggregate, notes) are not read
+    dem::MaterialParams probe = base;
+    if (!dem::schema::set_material_value(probe, t.header[c], 1.0))
+      throw dem::InputError(dem::location(path, t.header_line, t.header[c]) +
+                            ": no material parameter of this name (a [section] key of the configuration, e.g. "
+                            "flat_joint.cohesion_mpa; see docs/configuration.md)");
+    material_cols.push_back(c);
+    out.keys.push_back(t.header[c]);
+  }
   for (const auto& m : mixes) {
-    std::optional<double> v;
+    std::optional<std::size_t> row;
     for (std::size_t r = 0; r < t.rows.size(); ++r)
-      if (t.text(r, *name) == m.name) v = t.positive(r, pb) * 1e6;
-    if (!v) throw dem::InputError(dem::location(path, 0) + ": --calibrated has no row for mix '" + m.name + "'");
-    out.push_back(*v);
+      if (t.text(r, *name) == m.name) row = r;
+    if (!row) throw dem::InputError(dem::location(path, 0) + ": --calibrated has no row for mix '" + m.name + "'");
+    out.pb_pa.push_back(t.positive(*row, pb) * 1e6);
+    if (material_cols.empty()) continue;
+    dem::MaterialParams mat = dem::with_bond_strength(base, out.pb_pa.back());  // the row's own c/sigma ratio below
+    for (std::size_t c : material_cols)
+      if (const auto why = dem::schema::set_material_value(mat, t.header[c], t.number(*row, c)); why && !why->empty())
+        t.fail(*row, c, *why);
+    for (const auto& problem : mat.validate()) t.fail(*row, material_cols.front(), problem);
+    out.materials.push_back(mat);
   }
   return out;
 }
@@ -74,12 +103,16 @@ int run(const ValidateArgs& a) {
           estimator::kPaperTable3, {m.aggregate, m.grading, m.density_kg_m3, fc ? *fc : m.fc_pa}));
     }
     s.pb_source = "the estimator (Gyurko & Nemes 2018 Table 3) at the lab fc";
-  } else {
-    s.pb_strength_pa = calibrated_pb(a.calibrated, s.mixes);
-    s.pb_source = a.calibrated;
   }
   const dem::SimulationConfig cfg = a.config.empty() ? dem::default_simulation_config() : dem::load_simulation_config(a.config);
   s.material = cfg.material;
+  if (!a.calibrated.empty()) {
+    Calibrated c = read_calibrated(a.calibrated, s.mixes, cfg.material);
+    s.pb_strength_pa = std::move(c.pb_pa);
+    s.mix_materials = std::move(c.materials);
+    s.mix_material_keys = std::move(c.keys);
+    s.pb_source = a.calibrated;
+  }
   s.genesis = cfg.genesis;
   s.genesis.resolution = *dem::parse_resolution(a.resolution);
   if (a.particles > 0) s.genesis.target_particles = a.particles;
@@ -122,7 +155,8 @@ void add_validate_command(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::IsMember({"fc", "tensile", "splitting", "flexural", "young", "poisson"}));
   cmd->add_option("--mixes", a->mixes, "mix table with the gradings and densities (default: bundled Gyurko & Nemes 2018 Table 1-2)");
   cmd->add_option("--calibrated", a->calibrated,
-                  "CSV with name,pb_strength_mpa per mix (e.g. datasets/dem_table2_coarse.csv); default: the estimator");
+                  "CSV with name,pb_strength_mpa per mix (e.g. datasets/dem_table2_coarse.csv), and any micro-parameter the "
+                  "calibration moved per mix as a column named section.key (flat_joint.cohesion_mpa); default: the estimator");
   cmd->add_option("--config", a->config, "TOML configuration: the material (bond model and micro-parameters) and genesis");
   cmd->add_option("--resolution", a->resolution, "coarse|normal|fine (default coarse)")
       ->check(CLI::IsMember({"coarse", "normal", "fine"}));

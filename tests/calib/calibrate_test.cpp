@@ -137,6 +137,75 @@ TEST(History, CarriesTheCommonRootAttributesAndReadsTheOldNames) {
   }
 }
 
+TEST(History, RoundTripsEveryEvaluationAndNamesTheFileOfAMissingAttribute) {
+  const fs::path dir = fresh_dir("history_roundtrip");
+  calib::History h;
+  h.inputs = "{\"a\":1}";
+  h.mix = "Crushed N";
+  h.target_pa = 14.7e6;
+  h.tolerance = 0.02;
+  h.seeds = 2;
+  h.status = "max_evaluations";
+  h.message = "20 evaluations";
+  for (int i = 0; i < 3; ++i) {
+    calib::EvaluationRecord r;
+    r.sigma_pb_pa = (10.0 + i) * 1e6;
+    r.mean_peak_pa = i == 1 ? std::nan("") : (12.0 + i) * 1e6;  // evaluation 2: no usable run
+    r.rel_error = r.mean_peak_pa / h.target_pa - 1.0;
+    r.peak_pa = {r.mean_peak_pa, r.mean_peak_pa};
+    r.run_ok = {i != 1, i != 1};
+    r.messages = {"", i == 1 ? "diverged" : ""};
+    r.run_seconds = {1.0 + i, 2.0};
+    r.packing_from_cache = {i > 0, i > 0};
+    r.genesis_seconds = {i == 0 ? 3.0 : 0.0, i == 0 ? 4.0 : 0.0};
+    r.packing_genesis_seconds = {3.0, 4.0};
+    r.wall_seconds = 5.0 + i;
+    h.records.push_back(r);
+  }
+  const fs::path file = dir / "h.h5";
+  calib::save_history(file, h);
+  const calib::History back = calib::load_history(file);
+  EXPECT_EQ(back.inputs, h.inputs);
+  EXPECT_EQ(back.mix, h.mix);
+  EXPECT_EQ(back.target_pa, h.target_pa);
+  EXPECT_EQ(back.tolerance, h.tolerance);
+  EXPECT_EQ(back.seeds, h.seeds);
+  EXPECT_EQ(back.status, h.status);
+  EXPECT_EQ(back.message, h.message);
+  ASSERT_EQ(back.records.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto &a = h.records[i], &b = back.records[i];
+    EXPECT_EQ(b.sigma_pb_pa, a.sigma_pb_pa) << i;
+    EXPECT_EQ(std::isnan(b.mean_peak_pa), std::isnan(a.mean_peak_pa)) << i;
+    if (!std::isnan(a.mean_peak_pa)) EXPECT_EQ(b.mean_peak_pa, a.mean_peak_pa) << i;
+    EXPECT_EQ(b.wall_seconds, a.wall_seconds) << i;
+    EXPECT_EQ(b.run_ok, a.run_ok) << i;
+    EXPECT_EQ(b.messages, a.messages) << i;
+    EXPECT_EQ(b.run_seconds, a.run_seconds) << i;
+    EXPECT_EQ(b.packing_from_cache, a.packing_from_cache) << i;
+    EXPECT_EQ(b.genesis_seconds, a.genesis_seconds) << i;
+  }
+  {  // the dataset names and units of the files before the field table
+    auto f = dem::h5::open_file(file);
+    auto e = dem::h5::open_group(f.id(), "evaluations");
+    for (const char* d : {"sigma_pb_pa", "mean_peak_pa", "rel_error", "wall_seconds", "peak_pa", "run_ok", "messages"})
+      EXPECT_TRUE(H5Lexists(e.id(), d, H5P_DEFAULT) > 0) << d;
+    EXPECT_EQ(dem::h5::read_vector(e.id(), "rel_error").size(), 3u);
+  }
+  {
+    auto f = dem::h5::open_file(file, true);
+    ASSERT_GE(H5Adelete(f.id(), "tolerance"), 0);
+  }
+  try {
+    (void)calib::load_history(file);
+    ADD_FAILURE() << "a history without its tolerance was read";
+  } catch (const dem::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("tolerance"), std::string::npos) << what;
+  }
+}
+
 TEST(Executor, ReturnsOutcomesInTaskOrderWhateverTheThreadCount) {
   auto o = standin_options("Gravel A", fresh_dir("order"));
   o.spec.seeds = 7;

@@ -289,4 +289,29 @@ TEST(StudyStatsFields, KeepTheIssue6NamesAndConvertToDisplayUnits) {
   EXPECT_THROW((void)st::stats_columns({"mean_peak_stress_mpa"}), std::logic_error);  // display key, not SI key
 }
 
+TEST(StudyStatsFields, TextTablesShowTheDisplayUnitAndADashForAnUndefinedSpread) {
+  std::vector<std::string> header;
+  st::append_text_header(header, st::convergence_text_columns());
+  EXPECT_EQ(header, (std::vector<std::string>{"particles", "peak MPa", "sdev MPa", "E GPa", "sdev GPa", "nu",
+                                              "tension share"}));
+  st::PointStats s;
+  s.runs = 3;
+  s.ok_runs = 1;
+  s.mean_particles = 1234.4;
+  s.mean_peak_pa = 34.6976e6;
+  s.sdev_peak_pa = std::nan("");  // one ok run: a sample sdev is undefined
+  s.mean_young_modulus_pa = 31.7e9;
+  s.sdev_young_modulus_pa = 0.25e9;
+  s.mean_poisson_ratio = 0.2;
+  s.tension_fraction = 0.625;
+  std::vector<std::string> cells;
+  st::append_text_cells(cells, st::convergence_text_columns(), s);
+  EXPECT_EQ(cells, (std::vector<std::string>{"1234", "34.698", "\u2013", "31.70", "0.25", "0.200", "0.625"}));
+  EXPECT_EQ(st::ok_of_runs(s), "1/3");
+  // The spreads are flagged, not recognised by their name.
+  std::size_t spreads = 0;
+  for (const auto& f : st::point_stats_fields()) spreads += st::is_spread(f) ? 1 : 0;
+  EXPECT_EQ(spreads, 3u);
+}
+
 }  // namespace

@@ -14,6 +14,7 @@
 #include "calib/validate.hpp"
 #include "dem/error.hpp"
 #include "dem/mix.hpp"
+#include "dem/schema/records.hpp"
 #include "estimator/model.hpp"
 
 namespace {
@@ -84,6 +85,43 @@ TEST(Validate, BatchHasOneTaskPerMixTestAndSeed) {
   // The material passes through: only the bond strength (and the cohesion with it) is set per mix.
   EXPECT_DOUBLE_EQ(tasks.front().material.bond.tensile_strength_pa, s.pb_strength_pa.front());
   EXPECT_DOUBLE_EQ(tasks.front().material.bond.stiffness_ratio, s.material.bond.stiffness_ratio);
+}
+
+TEST(Validate, PerMixMicroParametersReachTheTasksAndTheAnalysisColumns) {
+  auto lab = calib::load_lab_table(kLab);
+  for (auto& r : lab.rows)
+    for (std::size_t k = 0; k < r.value.size(); ++k)
+      if (k != 1) r.value[k].reset();  // direct tension only
+  auto s = spec_for(lab);
+  s.material.bond_model = dem::bond::BondModelKind::FlatJoint;
+  s.bond_model = "flat-joint";
+  s.mix_material_keys = {"flat_joint.effective_modulus_gpa", "flat_joint.cohesion_mpa"};
+  for (std::size_t i = 0; i < s.mixes.size(); ++i) {  // a flat-joint calibration per mix: E*, sigma_c, c
+    dem::MaterialParams m = dem::with_bond_strength(s.material, s.pb_strength_pa[i]);
+    ASSERT_EQ(dem::schema::set_material_value(m, "flat_joint.effective_modulus_gpa", 50.0 + i), std::string());
+    ASSERT_EQ(dem::schema::set_material_value(m, "flat_joint.cohesion_mpa", 4.5 * s.pb_strength_pa[i] / 1e6),
+              std::string());
+    s.mix_materials.push_back(m);
+  }
+  ASSERT_TRUE(s.validate().empty());
+  const auto tasks = s.tasks();
+  ASSERT_EQ(tasks.size(), 7u * 2u);
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const std::size_t i = k / 2;
+    const auto& fj = tasks[k].material.flat_joint;
+    EXPECT_EQ(tasks[k].material.bond_model, dem::bond::BondModelKind::FlatJoint);
+    EXPECT_DOUBLE_EQ(fj.effective_modulus_pa, (50.0 + static_cast<double>(i)) * 1e9) << k;
+    EXPECT_DOUBLE_EQ(fj.tensile_strength_pa, s.pb_strength_pa[i]) << k;
+    EXPECT_NEAR(fj.cohesion_pa / fj.tensile_strength_pa, 4.5, 1e-12) << k;  // the mix's own c / sigma_c
+  }
+  s.mix_materials.pop_back();
+  EXPECT_FALSE(s.validate().empty()) << "one material per lab row, or none";
+  s.mix_materials.push_back(s.mix_materials.back());
+  calib::LocalExecutor ex(2);
+  const auto rep = calib::run_validation(s, ex);
+  const std::string csv = calib::analysis_csv(s, rep, calib::LabProperty::Tensile);
+  EXPECT_NE(csv.find(",flat_joint_effective_modulus_gpa,flat_joint_cohesion_mpa"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",50,"), std::string::npos) << csv;  // the first mix's E* in GPa
 }
 
 TEST(Validate, StandInTensileMissesTheFcTrendAndTheAnalysisFindsIt) {

@@ -167,3 +167,29 @@ TEST(BadInputs, FullDiskIsAResourceErrorNotAnInputError) {
   for (const auto& e : fs::directory_iterator(d))  // the failed write left no temporary behind
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
+
+TEST(BadInputs, CalibratedMaterialColumnsOfValidateNameLineAndColumn) {
+  const auto d = dir_for("calibrated_columns");
+  const std::string lab = std::string(DEMCAL_SOURCE_DIR) + "/datasets/lab_table2_ec2.csv";
+  const std::string mixes = "Gravel A\nGravel C\nGravel N\nCrushed A\nCrushed C\nCrushed N\nLight N\n";
+  auto table = [&](const std::string& column, const std::string& gravel_c_value) {
+    std::string t = "name,pb_strength_mpa," + column + "\n";
+    std::size_t start = 0;
+    while (start < mixes.size()) {
+      const std::size_t end = mixes.find('\n', start);
+      const std::string mix = mixes.substr(start, end - start);
+      t += mix + ",7.0," + (mix == "Gravel C" ? gravel_c_value : std::string("30")) + "\n";
+      start = end + 1;
+    }
+    return t;
+  };
+  demcal::test::write_file(d / "unknown.csv", table("flat_joint.nonsense_mpa", "30"));
+  expect_refused(demcal_in(d, "validate " + lab + " --calibrated unknown.csv --backend standin"), 2,
+                 "unknown.csv:1: field 'flat_joint.nonsense_mpa': no material parameter of this name");
+  demcal::test::write_file(d / "negative.csv", table("flat_joint.cohesion_mpa", "-3"));
+  expect_refused(demcal_in(d, "validate " + lab + " --calibrated negative.csv --backend standin"), 2,
+                 "negative.csv:3: field 'flat_joint.cohesion_mpa'");
+  demcal::test::write_file(d / "words.csv", table("flat_joint.cohesion_mpa", "lots"));
+  expect_refused(demcal_in(d, "validate " + lab + " --calibrated words.csv --backend standin"), 2,
+                 "words.csv:3: field 'flat_joint.cohesion_mpa'");
+}

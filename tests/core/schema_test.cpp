@@ -254,4 +254,23 @@ TEST(Schema, Hdf5RecordHasTheDocumentedAttributes) {
   EXPECT_EQ(dem::h5::read_attr_int(gen.id(), "particles"), 1);
 }
 
+TEST(Schema, MaterialParametersAreSetByTheirConfigurationNameInDisplayUnits) {
+  dem::MaterialParams m;
+  EXPECT_EQ(dem::schema::set_material_value(m, "flat_joint.cohesion_mpa", 33.0), std::string());
+  EXPECT_DOUBLE_EQ(m.flat_joint.cohesion_pa, 33e6);
+  EXPECT_EQ(dem::schema::set_material_value(m, "contact.effective_modulus_gpa", 25.0), std::string());
+  EXPECT_DOUBLE_EQ(m.contact.effective_modulus_pa, 25e9);
+  EXPECT_DOUBLE_EQ(*dem::schema::get_material_value(m, "flat_joint.cohesion_mpa"), 33.0);
+  EXPECT_EQ(dem::schema::set_material_value(m, "flat_joint.radial_elements", 2.0), std::string());
+  EXPECT_EQ(m.flat_joint.radial_elements, 2);
+  EXPECT_EQ(*dem::schema::set_material_value(m, "flat_joint.radial_elements", 2.5), "is not a whole number");
+  const auto why = dem::schema::set_material_value(m, "bond.tensile_strength_mpa", -1.0);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("outside"), std::string::npos) << *why;
+  EXPECT_NE(why->find("MPa"), std::string::npos) << *why;
+  EXPECT_FALSE(dem::schema::set_material_value(m, "flat_joint.cohesion_pa", 1.0)) << "SI names are not configuration names";
+  EXPECT_FALSE(dem::schema::set_material_value(m, "nope.x", 1.0));
+  EXPECT_FALSE(dem::schema::get_material_value(m, "nope.x"));
+}
+
 }  // namespace

@@ -66,6 +66,12 @@ struct ValidateSpec {
   std::vector<double> pb_strength_pa;  ///< sigma_pb per mix, same order
   std::string pb_source;               ///< where sigma_pb came from (for the report)
   dem::MaterialParams material;        ///< everything but sigma_pb (and the cohesion scaled with it)
+  /// Per mix, same order, when the calibration moved more than sigma_pb (a flat-joint calibration of
+  /// E*, kn/ks, sigma_c and c per mix): replaces `material` for that mix; empty: `material` for all.
+  std::vector<dem::MaterialParams> mix_materials;
+  /// The micro-parameters that differ per mix ("flat_joint.effective_modulus_gpa"): candidate columns
+  /// of the residual analysis (analysis_csv, "flat_joint_effective_modulus_gpa"), in display units.
+  std::vector<std::string> mix_material_keys;
   std::string bond_model = "parallel"; ///< name of the bond model in `material` (a descriptor)
   dem::GenesisOptions genesis;         ///< cube specimen and resolution of the uniaxial/tension runs
   /// Beam of the bending test (EN 12390-5: 100 x 100 x 400 mm, span 300 mm, three-point).
@@ -77,6 +83,10 @@ struct ValidateSpec {
   estimator::ResidualSearchOptions search;
   /// Problems naming their field; empty: valid.
   [[nodiscard]] std::vector<std::string> validate() const;
+  /// The material of mix `i` before its sigma_pb is applied (mix_materials[i], else material).
+  [[nodiscard]] const dem::MaterialParams& material_of(std::size_t i) const {
+    return mix_materials.empty() ? material : mix_materials[i];
+  }
   /// The batch: per mix and per measured property's test (each test once per seed).
   [[nodiscard]] std::vector<UcsTask> tasks() const;
 };

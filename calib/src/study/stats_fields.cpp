@@ -18,45 +18,45 @@ constexpr unsigned kStat = s::kNoToml | s::kNoCheck;  // what the runs measured:
 using dem::units::kGPa;
 using dem::units::kMPa;
 
-const std::array<s::Field<P>, 15> kPointStats{{
+const auto kPointStats = std::to_array<s::Field<P>>({
     {.group = "", .key = "runs", .unit = "1", .range = s::any(), .doc = "runs of the point (K seeds)",
      .flags = kStat | s::kNoH5, DEM_SCHEMA_MEMBER(P, runs)},
     {.group = "", .key = "ok_runs", .unit = "1", .range = s::any(), .doc = "runs that gave a positive peak",
      .flags = kStat, DEM_SCHEMA_MEMBER(P, ok_runs)},
     {.group = "", .key = "mean_peak_pa", .unit = "Pa", .range = s::any(), .doc = "mean peak stress over the ok runs",
      .display_key = "mean_peak_stress_mpa", .display_unit = "MPa", .scale = kMPa, .h5_name = "mean_peak_stress_pa",
-     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_peak_pa)},
+     .label = "peak", .digits = 3, .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_peak_pa)},
     {.group = "", .key = "sdev_peak_pa", .unit = "Pa", .range = s::any(),
      .doc = "sample standard deviation (n - 1) of the peak; NaN below two ok runs", .display_key = "sdev_peak_stress_mpa",
-     .display_unit = "MPa", .scale = kMPa, .h5_name = "sdev_peak_stress_pa", .flags = kStat,
+     .display_unit = "MPa", .scale = kMPa, .h5_name = "sdev_peak_stress_pa", .label = "sdev", .digits = 3, .flags = kStat | s::kSpread,
      DEM_SCHEMA_MEMBER(P, sdev_peak_pa)},
     {.group = "", .key = "mean_strain_at_peak", .unit = "1", .range = s::any(), .doc = "mean axial strain at the peak",
-     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_strain_at_peak)},
+     .label = "strain at peak", .digits = 5, .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_strain_at_peak)},
     {.group = "", .key = "sdev_strain_at_peak", .unit = "1", .range = s::any(),
-     .doc = "sample standard deviation of the strain at the peak", .flags = kStat,
+     .doc = "sample standard deviation of the strain at the peak", .label = "sdev strain", .digits = 5, .flags = kStat | s::kSpread,
      DEM_SCHEMA_MEMBER(P, sdev_strain_at_peak)},
     {.group = "", .key = "mean_young_modulus_pa", .unit = "Pa", .range = s::any(), .doc = "mean Young's modulus",
-     .display_key = "mean_young_modulus_gpa", .display_unit = "GPa", .scale = kGPa, .flags = kStat,
+     .display_key = "mean_young_modulus_gpa", .display_unit = "GPa", .scale = kGPa, .label = "E", .digits = 2, .flags = kStat,
      DEM_SCHEMA_MEMBER(P, mean_young_modulus_pa)},
     {.group = "", .key = "sdev_young_modulus_pa", .unit = "Pa", .range = s::any(),
      .doc = "sample standard deviation of Young's modulus", .display_key = "sdev_young_modulus_gpa",
-     .display_unit = "GPa", .scale = kGPa, .flags = kStat, DEM_SCHEMA_MEMBER(P, sdev_young_modulus_pa)},
+     .display_unit = "GPa", .scale = kGPa, .label = "sdev", .digits = 2, .flags = kStat | s::kSpread, DEM_SCHEMA_MEMBER(P, sdev_young_modulus_pa)},
     {.group = "", .key = "mean_poisson_ratio", .unit = "1", .range = s::any(), .doc = "mean Poisson's ratio",
-     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_poisson_ratio)},
+     .label = "nu", .digits = 3, .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_poisson_ratio)},
     {.group = "", .key = "mean_particles", .unit = "1", .range = s::any(), .doc = "mean particle count",
-     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_particles)},
+     .label = "particles", .digits = 0, .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_particles)},
     {.group = "", .key = "mean_bonds", .unit = "1", .range = s::any(), .doc = "mean count of installed bonds",
-     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_bonds)},
+     .label = "bonds", .digits = 0, .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_bonds)},
     {.group = "", .key = "mean_broken_tension", .unit = "1", .range = s::any(), .doc = "mean bonds broken in tension",
-     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_broken_tension)},
+     .label = "broken in tension", .digits = 1, .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_broken_tension)},
     {.group = "", .key = "mean_broken_shear", .unit = "1", .range = s::any(), .doc = "mean bonds broken in shear",
-     .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_broken_shear)},
+     .label = "broken in shear", .digits = 1, .flags = kStat, DEM_SCHEMA_MEMBER(P, mean_broken_shear)},
     {.group = "", .key = "tension_fraction", .unit = "1", .range = s::any(),
-     .doc = "bonds broken in tension / all broken bonds, pooled over the runs", .flags = kStat,
+     .doc = "bonds broken in tension / all broken bonds, pooled over the runs", .label = "tension share", .digits = 3, .flags = kStat,
      DEM_SCHEMA_MEMBER(P, tension_fraction)},
     {.group = "", .key = "messages", .unit = "", .range = s::any(), .doc = "failures, \"seed 3: ...\" joined with \"; \"",
      .flags = kStat | s::kNoH5 | s::kNoJson, DEM_SCHEMA_MEMBER(P, messages)},
-}};
+});
 
 }  // namespace
 
@@ -132,7 +132,7 @@ std::string study_tables_doc() {
   return o;
 }
 
-bool is_spread(const s::Field<PointStats>& f) { return f.key.starts_with("sdev_"); }
+bool is_spread(const s::Field<PointStats>& f) { return f.has(s::kSpread); }
 
 void append_header(std::vector<std::string>& header, const StatsColumns& cols) {
   for (const auto& f : cols) header.emplace_back(f.shown_key());
@@ -147,11 +147,32 @@ void append_cells(std::vector<std::string>& row, const StatsColumns& cols, const
   }
 }
 
+void append_text_header(std::vector<std::string>& header, const StatsColumns& cols) {
+  for (const auto& f : cols) header.push_back(f.column_header());
+}
+
+void append_text_cells(std::vector<std::string>& row, const StatsColumns& cols, const PointStats& st) {
+  for (const auto& f : cols) row.push_back(s::table_cell(f, st));
+}
+
+const StatsColumns& sweep_text_columns() {
+  static const StatsColumns cols = stats_columns(
+      {"mean_peak_pa", "sdev_peak_pa", "mean_strain_at_peak", "mean_young_modulus_pa", "mean_poisson_ratio",
+       "tension_fraction"});
+  return cols;
+}
+
+const StatsColumns& convergence_text_columns() {
+  static const StatsColumns cols = stats_columns(
+      {"mean_particles", "mean_peak_pa", "sdev_peak_pa", "mean_young_modulus_pa", "sdev_young_modulus_pa",
+       "mean_poisson_ratio", "tension_fraction"});
+  return cols;
+}
+
+std::string ok_of_runs(const PointStats& st) { return std::to_string(st.ok_runs) + "/" + std::to_string(st.runs); }
+
 void write_stats_columns(hid_t group, const StatsColumns& cols, const std::vector<PointStats>& points) {
-  StatsColumns h5 = cols;
-  for (auto& f : h5)
-    if (f.unit == "1") f.unit = "";
-  dem::io::write_columns(group, s::Table<PointStats>(h5), std::span<const PointStats>(points));
+  dem::io::write_columns(group, s::Table<PointStats>(cols), std::span<const PointStats>(points), true);
 }
 
 }  // namespace calib::study

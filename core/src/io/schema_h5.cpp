@@ -15,6 +15,18 @@ void write_value_attr(hid_t loc, const std::string& name, const schema::Value& v
   // nothing: an unset optional is not written
 }
 
+schema::Value read_value_attr(hid_t loc, const std::string& name, schema::Type t, std::string_view where) {
+  if (!h5::has_attr(loc, name)) throw InputError(std::string(where) + ": missing attribute '" + name + "'");
+  switch (t) {
+    case schema::Type::Real: return h5::read_attr_double(loc, name);
+    case schema::Type::Integer:
+    case schema::Type::Unsigned: return h5::read_attr_int(loc, name);
+    case schema::Type::Boolean: return h5::read_attr_int(loc, name) != 0;
+    case schema::Type::Text: return h5::read_attr_string(loc, name);
+  }
+  return {};
+}
+
 std::string utc_now() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};

@@ -3,6 +3,8 @@
 
 #include <sstream>
 
+#include "dem/text.hpp"
+
 namespace dem::schema {
 namespace {
 
@@ -47,6 +49,16 @@ std::string to_text(const Value& v) {
   if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   if (const auto* s = std::get_if<std::string>(&v)) return "\"" + *s + "\"";
   return "null";
+}
+
+std::string table_text(const Value& v, int digits) {
+  if (const auto* d = std::get_if<double>(&v)) {
+    if (!std::isfinite(*d)) return "\u2013";
+    return digits >= 0 ? text::fixed(*d, digits) : text::sig(*d, 6);
+  }
+  if (const auto* b = std::get_if<bool>(&v)) return *b ? "yes" : "no";
+  if (const auto* s = std::get_if<std::string>(&v)) return s->empty() ? "-" : *s;
+  return to_text(v);
 }
 
 }  // namespace dem::schema

@@ -19,7 +19,7 @@ bool has_depth(const GenesisRecord& r) {
 bool has_voids(const GenesisRecord& r) { return r.packing->geometry.shape == Shape::HollowBlock; }
 
 using G = GenesisOptions;
-const std::array<Field<G>, 19> kGenesis{{
+const auto kGenesis = std::to_array<Field<G>>({
     {.group = "", .key = "shape", .unit = "", .range = any(), .doc = "specimen shape", .toml_section = "specimen",
      .choices = "cube|cylinder|prism|hollow-block", DEM_SCHEMA_ENUM(G, geometry.shape, dem::to_string, parse_shape)},
     {.group = "", .key = "width_m", .unit = "m", .range = kLength,
@@ -71,10 +71,10 @@ const std::array<Field<G>, 19> kGenesis{{
      .flags = kNoToml, DEM_SCHEMA_MEMBER(G, seed)},
     {.group = "", .key = "threads", .unit = "1", .range = closed(0, 4096), .doc = "OpenMP threads (0 = all)",
      .flags = kNoToml, DEM_SCHEMA_MEMBER(G, threads)},
-}};
+});
 
 using R = GenesisRecord;
-const std::array<Field<R>, 22> kRecord{{
+const auto kRecord = std::to_array<Field<R>>({
     {.group = "", .key = "shape", .unit = "", .range = any(), .doc = "specimen shape",
      .choices = "cube|cylinder|prism|hollow-block", DEM_SCHEMA_READ(R, packing->geometry.shape)},
     {.group = "", .key = "width_m", .unit = "m", .range = any(), .doc = "specimen width", DEM_SCHEMA_READ(R, packing->geometry.width_m)},
@@ -118,7 +118,7 @@ const std::array<Field<R>, 22> kRecord{{
      DEM_SCHEMA_READ(R, packing->wall_seconds)},
     {.group = "", .key = "packing_key", .unit = "", .range = any(),
      .doc = "hash of everything the packing depends on (cache key)", DEM_SCHEMA_READ(R, packing->key)},
-}};
+});
 
 }  // namespace
 

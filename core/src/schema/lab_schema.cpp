@@ -22,8 +22,8 @@ constexpr unsigned kRunControl = kNoH5 | kNoToml;  // how a run is carried out, 
 
 /// The options every lab test has beyond its loading: sampling, bond draw, threads, final state, spheres.
 template <class O>
-std::array<Field<O>, 5> run_control() {
-  return {{
+auto run_control() {
+  return std::to_array<Field<O>>({
       {.group = "", .key = "sample_every_steps", .unit = "1", .range = closed(1, 1e9),
        .doc = "steps between two points of the load curve", .flags = kRunControl, DEM_SCHEMA_MEMBER(O, sample_every_steps)},
       {.group = "", .key = "bond_seed", .unit = "1", .range = any(), .doc = "seed of the per-bond strength draw",
@@ -36,28 +36,28 @@ std::array<Field<O>, 5> run_control() {
       {.group = "", .key = "measure_spheres", .unit = "1", .range = closed(0, 1000),
        .doc = "measurement spheres for the stress profile at the peak (0 = none)", .flags = kRunControl | kMayBeAbsent,
        DEM_SCHEMA_MEMBER(O, measure_spheres)},
-  }};
+  });
 }
 
 constexpr unsigned kResult = kNoToml | kNoCheck;
 
 /// ok, peak_found, message: the status of every lab result.
 template <class R>
-std::array<Field<R>, 3> status() {
-  return {{
+auto status() {
+  return std::to_array<Field<R>>({
       {.group = "", .key = "ok", .unit = "", .range = any(), .doc = "1: the run finished; 0: it diverged (message)",
        .flags = kResult, DEM_SCHEMA_MEMBER(R, ok)},
       {.group = "", .key = "peak_found", .unit = "", .range = any(),
        .doc = "1: stopped after a clear peak; 0: at the strain limit", .flags = kResult, DEM_SCHEMA_MEMBER(R, peak_found)},
       {.group = "", .key = "message", .unit = "", .range = any(), .doc = "why the run failed or stopped early",
        .flags = kResult, DEM_SCHEMA_MEMBER(R, message)},
-  }};
+  });
 }
 
 /// Particles, bonds, broken bonds, steps, time step, wall time, threads: the counts of every lab result.
 template <class R>
-std::array<Field<R>, 9> counts() {
-  return {{
+auto counts() {
+  return std::to_array<Field<R>>({
       {.group = "", .key = "particles", .unit = "1", .range = any(), .doc = "particles of the specimen",
        .flags = kResult, DEM_SCHEMA_MEMBER(R, particles)},
       {.group = "", .key = "bonds", .unit = "1", .range = any(), .doc = "bonds installed", .flags = kResult,
@@ -76,7 +76,7 @@ std::array<Field<R>, 9> counts() {
        .display_key = "test_seconds", .flags = kResult, DEM_SCHEMA_MEMBER(R, wall_seconds)},
       {.group = "", .key = "threads", .unit = "1", .range = any(), .doc = "OpenMP threads used", .flags = kResult,
        DEM_SCHEMA_MEMBER(R, threads)},
-  }};
+  });
 }
 
 template <class R>
@@ -90,7 +90,7 @@ Field<R> density() {
 
 using UO = lab::UniaxialOptions;
 const auto kUniaxialOptions = join(
-    std::array<Field<UO>, 4>{{
+    std::to_array<Field<UO>>({
         {.group = "", .key = "strain_rate_per_s", .unit = "1/s", .range = open_closed(0.0, 1e3),
          .doc = "platen closing speed / specimen height (both platens move)", .toml_section = "test",
          DEM_SCHEMA_MEMBER(UO, strain_rate_per_s)},
@@ -101,13 +101,13 @@ const auto kUniaxialOptions = join(
          .doc = "hard stop (reported as no peak)", .toml_section = "test", DEM_SCHEMA_MEMBER(UO, max_strain)},
         {.group = "", .key = "time_step_safety", .unit = "1", .range = open_closed(0.0, 1.0),
          .doc = "dt = safety x critical time step", .toml_section = "test", DEM_SCHEMA_MEMBER(UO, time_step_safety)},
-    }},
+    }),
     run_control<UO>());
 
 using UR = lab::UniaxialResult;
 const auto kUniaxialResult = join(
     join(status<UR>(),
-         std::array<Field<UR>, 11>{{
+         std::to_array<Field<UR>>({
              {.group = "", .key = "peak_stress_pa", .unit = "Pa", .range = any(),
               .doc = "compressive strength: peak mean platen force / net cross-section", .display_key = "peak_stress_mpa",
               .display_unit = "MPa", .scale = units::kMPa, .flags = kResult, DEM_SCHEMA_MEMBER(UR, peak_stress_pa)},
@@ -136,14 +136,14 @@ const auto kUniaxialResult = join(
              {.group = "", .key = "modulus_degenerate", .unit = "", .range = any(),
               .doc = "1: the 10-50 % window held < 2 points (modulus 0 is no measurement)", .flags = kResult,
               DEM_SCHEMA_MEMBER(UR, modulus_degenerate)},
-         }}),
+         })),
     counts<UR>());
 
 // ---- Brazilian ----
 
 using BO = lab::BrazilianOptions;
 const auto kBrazilianOptions = join(
-    std::array<Field<BO>, 6>{{
+    std::to_array<Field<BO>>({
         {.group = "", .key = "loading_rate_per_s", .unit = "1/s", .range = open_closed(0.0, 1e3),
          .doc = "platen closing speed / diameter (each platen moves half of it)", .flags = kNoToml,
          DEM_SCHEMA_MEMBER(BO, loading_rate_per_s)},
@@ -159,13 +159,13 @@ const auto kBrazilianOptions = join(
          .doc = "hard stop at this closure / diameter (no peak)", .flags = kNoToml, DEM_SCHEMA_MEMBER(BO, max_strain)},
         {.group = "", .key = "time_step_safety", .unit = "1", .range = open_closed(0.0, 1.0),
          .doc = "dt = safety x critical time step", .flags = kNoToml, DEM_SCHEMA_MEMBER(BO, time_step_safety)},
-    }},
+    }),
     run_control<BO>());
 
 using BR = lab::BrazilianResult;
 const auto kBrazilianResult = join(
     join(status<BR>(),
-         std::array<Field<BR>, 8>{{
+         std::to_array<Field<BR>>({
              {.group = "", .key = "tensile_strength_pa", .unit = "Pa", .range = any(), .doc = "2 F_peak / (pi D t)",
               .display_key = "tensile_strength_mpa", .display_unit = "MPa", .scale = units::kMPa, .flags = kResult,
               DEM_SCHEMA_MEMBER(BR, tensile_strength_pa)},
@@ -184,14 +184,14 @@ const auto kBrazilianResult = join(
              {.group = "", .key = "thickness_m", .unit = "m", .range = any(), .doc = "disc thickness t",
               .display_key = "thickness_mm", .display_unit = "mm", .scale = units::kMillimetre, .flags = kResult, DEM_SCHEMA_MEMBER(BR, thickness_m)},
              density<BR>(),
-         }}),
+         })),
     counts<BR>());
 
 // ---- direct tension ----
 
 using TO = lab::DirectTensionOptions;
 const auto kTensionOptions = join(
-    std::array<Field<TO>, 5>{{
+    std::to_array<Field<TO>>({
         {.group = "", .key = "strain_rate_per_s", .unit = "1/s", .range = open_closed(0.0, 1e3),
          .doc = "grip opening speed / gauge length (each grip moves half of it)", .flags = kNoToml,
          DEM_SCHEMA_MEMBER(TO, strain_rate_per_s)},
@@ -205,13 +205,13 @@ const auto kTensionOptions = join(
          .doc = "hard stop (no peak)", .flags = kNoToml, DEM_SCHEMA_MEMBER(TO, max_strain)},
         {.group = "", .key = "time_step_safety", .unit = "1", .range = open_closed(0.0, 1.0),
          .doc = "dt = safety x critical time step", .flags = kNoToml, DEM_SCHEMA_MEMBER(TO, time_step_safety)},
-    }},
+    }),
     run_control<TO>());
 
 using TR = lab::DirectTensionResult;
 const auto kTensionResult = join(
     join(status<TR>(),
-         std::array<Field<TR>, 13>{{
+         std::to_array<Field<TR>>({
              {.group = "", .key = "tensile_strength_pa", .unit = "Pa", .range = any(), .doc = "peak force / cross-section",
               .display_key = "tensile_strength_mpa", .display_unit = "MPa", .scale = units::kMPa, .flags = kResult,
               DEM_SCHEMA_MEMBER(TR, tensile_strength_pa)},
@@ -242,7 +242,7 @@ const auto kTensionResult = join(
              {.group = "", .key = "grip_particles_top", .unit = "1", .range = any(), .doc = "particles of the top grip",
               .flags = kResult, DEM_SCHEMA_MEMBER(TR, grip_particles_top)},
              density<TR>(),
-         }}),
+         })),
     counts<TR>());
 
 // ---- bending ----
@@ -256,7 +256,7 @@ std::optional<lab::BendingLayout> parse_layout(std::string_view s) {
 using NO = lab::BendingOptions;
 constexpr unsigned kNotInParameters = kNoH5 | kNoToml;  // /parameters holds what the run used (bending_geometry_fields)
 const auto kBendingOptions = join(
-    std::array<Field<NO>, 8>{{
+    std::to_array<Field<NO>>({
         {.group = "", .key = "layout", .unit = "", .range = any(), .doc = "3-point or 4-point (third points) bending",
          .choices = "3-point|4-point", .flags = kNotInParameters,
          DEM_SCHEMA_ENUM(NO, layout, lab::to_string, parse_layout)},
@@ -279,11 +279,11 @@ const auto kBendingOptions = join(
          DEM_SCHEMA_MEMBER(NO, max_fibre_strain)},
         {.group = "", .key = "time_step_safety", .unit = "1", .range = open_closed(0.0, 1.0),
          .doc = "dt = safety x critical time step", .flags = kNoToml, DEM_SCHEMA_MEMBER(NO, time_step_safety)},
-    }},
+    }),
     run_control<NO>());
 
 using NR = lab::BendingResult;
-const std::array<Field<NR>, 5> kBendingGeometry{{
+const auto kBendingGeometry = std::to_array<Field<NR>>({
     {.group = "", .key = "layout", .unit = "", .range = any(), .doc = "3-point or 4-point", .choices = "3-point|4-point",
      .flags = kResult, DEM_SCHEMA_ENUM(NR, layout, lab::to_string, parse_layout)},
     {.group = "", .key = "span_m", .unit = "m", .range = any(), .doc = "support span L used", .display_key = "span_mm", .display_unit = "mm", .scale = units::kMillimetre, .flags = kResult,
@@ -294,11 +294,11 @@ const std::array<Field<NR>, 5> kBendingGeometry{{
      DEM_SCHEMA_MEMBER(NR, roller_radius_m)},
     {.group = "", .key = "loading_speed_mps", .unit = "m/s", .range = any(), .doc = "closing speed of the rollers",
      .display_key = "loading_speed_mm_per_s", .display_unit = "mm/s", .scale = units::kMillimetre, .flags = kResult, DEM_SCHEMA_MEMBER(NR, loading_speed_mps)},
-}};
+});
 
 const auto kBendingResult = join(
     join(status<NR>(),
-         std::array<Field<NR>, 12>{{
+         std::to_array<Field<NR>>({
              {.group = "", .key = "length_m", .unit = "m", .range = any(), .doc = "beam length (x)", .display_key = "length_mm", .display_unit = "mm", .scale = units::kMillimetre, .flags = kResult,
               DEM_SCHEMA_MEMBER(NR, length_m)},
              {.group = "", .key = "width_m", .unit = "m", .range = any(), .doc = "beam width b (y)", .display_key = "width_mm", .display_unit = "mm", .scale = units::kMillimetre, .flags = kResult,
@@ -329,26 +329,26 @@ const auto kBendingResult = join(
              {.group = "", .key = "broken_shear_at_peak", .unit = "1", .range = any(),
               .doc = "bonds broken in shear at the peak", .display_key = "bonds_broken_shear_at_peak", .h5_name = "bonds_broken_shear_at_peak", .flags = kResult,
               DEM_SCHEMA_MEMBER(NR, broken_shear_at_peak)},
-         }}),
+         })),
     counts<NR>());
 
 // ---- load curves ----
 
 template <class P>
-std::array<Field<P>, 3> curve_counts() {
-  return {{
+auto curve_counts() {
+  return std::to_array<Field<P>>({
       {.group = "", .key = "step", .unit = "1", .range = any(), .doc = "loading step", .flags = kResult,
        DEM_SCHEMA_MEMBER(P, step)},
       {.group = "", .key = "broken_tension", .unit = "1", .range = any(), .doc = "bonds broken in tension so far",
        .flags = kResult, DEM_SCHEMA_MEMBER(P, broken_tension)},
       {.group = "", .key = "broken_shear", .unit = "1", .range = any(), .doc = "bonds broken in shear so far",
        .flags = kResult, DEM_SCHEMA_MEMBER(P, broken_shear)},
-  }};
+  });
 }
 
 using CP = lab::CurvePoint;
 const auto kUniaxialCurve = join(
-    std::array<Field<CP>, 7>{{
+    std::to_array<Field<CP>>({
         {.group = "", .key = "strain", .unit = "1", .range = any(), .doc = "axial strain, compression positive",
          .flags = kResult, DEM_SCHEMA_MEMBER(CP, strain)},
         {.group = "", .key = "stress_pa", .unit = "Pa", .range = any(),
@@ -365,14 +365,14 @@ const auto kUniaxialCurve = join(
          .flags = kResult, DEM_SCHEMA_MEMBER(CP, bottom_force_n)},
         {.group = "", .key = "kinetic_energy_j", .unit = "J", .range = any(), .doc = "kinetic energy (not stored)",
          .flags = kResult | kNoH5, DEM_SCHEMA_MEMBER(CP, kinetic_energy_j)},
-    }},
+    }),
     curve_counts<CP>());
 
 using LP = lab::LoadPoint;
-std::array<Field<LP>, 9> load_curve(std::string_view side_a, std::string_view side_b, std::string_view displacement,
+auto load_curve(std::string_view side_a, std::string_view side_b, std::string_view displacement,
                                     std::string_view stress) {
   return join(
-      std::array<Field<LP>, 6>{{
+      std::to_array<Field<LP>>({
           {.group = "", .key = "displacement_m", .unit = "m", .range = any(), .doc = displacement, .flags = kResult,
            DEM_SCHEMA_MEMBER(LP, displacement_m)},
           {.group = "", .key = "force_n", .unit = "N", .range = any(), .doc = "mean of the two sides' forces",
@@ -385,7 +385,7 @@ std::array<Field<LP>, 9> load_curve(std::string_view side_a, std::string_view si
            .h5_name = side_b, .flags = kResult, DEM_SCHEMA_MEMBER(LP, force_b_n)},
           {.group = "", .key = "time_s", .unit = "s", .range = any(), .doc = "time since the loading began",
            .flags = kResult, DEM_SCHEMA_MEMBER(LP, time_s)},
-      }},
+      }),
       curve_counts<LP>());
 }
 const auto kBrazilianCurve = load_curve("platen_a_force_n", "platen_b_force_n", "platen closure", "2 F / (pi D t)");
@@ -393,7 +393,7 @@ const auto kTensionCurve = load_curve("bottom_grip_force_n", "top_grip_force_n",
 
 using BP = lab::BendingPoint;
 const auto kBendingCurve = join(
-    std::array<Field<BP>, 5>{{
+    std::to_array<Field<BP>>({
         {.group = "", .key = "deflection_m", .unit = "m", .range = any(),
          .doc = "net midspan deflection at mid-height, relative to the supports", .flags = kResult,
          DEM_SCHEMA_MEMBER(BP, deflection_m)},
@@ -406,7 +406,7 @@ const auto kBendingCurve = join(
          .flags = kResult, DEM_SCHEMA_MEMBER(BP, support_force_n)},
         {.group = "", .key = "time_s", .unit = "s", .range = any(), .doc = "time since the loading began",
          .flags = kResult, DEM_SCHEMA_MEMBER(BP, time_s)},
-    }},
+    }),
     curve_counts<BP>());
 
 }  // namespace

@@ -2,6 +2,9 @@
 // The field tables of the micro-parameters (dem/schema/records.hpp). Ranges are the one limit of
 // each parameter: validate(), the TOML reader and the generated docs/configuration.md use them.
 #include <array>
+#include <cmath>
+#include <optional>
+#include <string>
 
 #include "dem/schema/records.hpp"
 #include "dem/units.hpp"
@@ -20,7 +23,7 @@ constexpr Range kFraction = closed(0.0, 1.0);
 constexpr Range kAngle = half_open(0.0, kHalfPi);    // [0, 90) deg
 
 using C = ContactParams;
-const std::array<Field<C>, 3> kContact{{
+const auto kContact = std::to_array<Field<C>>({
     {.group = "contact", .key = "effective_modulus_pa", .unit = "Pa", .range = kModulus,
      .doc = "contact effective modulus E_c (kn = E_c pi rmin^2 / (Ri + Rj))", .display_key = "effective_modulus_gpa",
      .display_unit = "GPa", .scale = units::kGPa, DEM_SCHEMA_MEMBER(C, effective_modulus_pa)},
@@ -28,10 +31,10 @@ const std::array<Field<C>, 3> kContact{{
      .doc = "contact normal-to-shear stiffness ratio kn / ks", DEM_SCHEMA_MEMBER(C, stiffness_ratio)},
     {.group = "contact", .key = "friction", .unit = "1", .range = kFriction, .doc = "particle friction coefficient mu",
      DEM_SCHEMA_MEMBER(C, friction)},
-}};
+});
 
 using B = ParallelBondParams;
-const std::array<Field<B>, 9> kBond{{
+const auto kBond = std::to_array<Field<B>>({
     {.group = "bond", .key = "radius_multiplier", .unit = "1", .range = open_closed(0.0, 10.0),
      .doc = "bond radius multiplier lambda_bar (R_bar = lambda_bar min(Ri, Rj))", DEM_SCHEMA_MEMBER(B, radius_multiplier)},
     {.group = "bond", .key = "effective_modulus_pa", .unit = "Pa", .range = kModulus,
@@ -55,10 +58,10 @@ const std::array<Field<B>, 9> kBond{{
     {.group = "bond", .key = "friction_angle_rad", .unit = "rad", .range = kAngle,
      .doc = "bond friction angle phi (tau_c = c - sigma_n tan phi)", .display_key = "friction_angle_deg",
      .display_unit = "deg", .scale = kDeg, DEM_SCHEMA_MEMBER(B, friction_angle_rad)},
-}};
+});
 
 using J = FlatJointParams;
-const std::array<Field<J>, 16> kFlatJoint{{
+const auto kFlatJoint = std::to_array<Field<J>>({
     {.group = "flat_joint", .key = "radius_multiplier", .unit = "1", .range = open_closed(0.0, 10.0),
      .doc = "flat-joint radius multiplier lambda (R = lambda min(Ri, Rj))", DEM_SCHEMA_MEMBER(J, radius_multiplier)},
     {.group = "flat_joint", .key = "radial_elements", .unit = "1", .range = closed(1, 16),
@@ -97,26 +100,26 @@ const std::array<Field<J>, 16> kFlatJoint{{
     {.group = "flat_joint", .key = "damaged_element_fraction", .unit = "1", .range = kFraction,
      .doc = "partial damage: share of a bonded contact's elements left unbonded",
      DEM_SCHEMA_MEMBER(J, damaged_element_fraction)},
-}};
+});
 
 using W = WallParams;
-const std::array<Field<W>, 2> kWall{{
+const auto kWall = std::to_array<Field<W>>({
     {.group = "wall", .key = "modulus_pa", .unit = "Pa", .range = kModulus,
      .doc = "wall contact modulus (kn = modulus pi R)", .display_key = "modulus_gpa", .display_unit = "GPa",
      .scale = units::kGPa, DEM_SCHEMA_MEMBER(W, modulus_pa)},
     {.group = "wall", .key = "friction", .unit = "1", .range = kFriction,
      .doc = "platen friction coefficient (0: frictionless platens)", DEM_SCHEMA_MEMBER(W, friction)},
-}};
+});
 
 using M = MaterialParams;
-const std::array<Field<M>, 2> kMaterial{{
+const auto kMaterial = std::to_array<Field<M>>({
     {.group = "", .key = "bond_model", .unit = "", .range = any(),
      .doc = "bond model: parallel bond (Potyondy & Cundall 2004) or flat joint (Potyondy 2012)",
      .display_key = "model", .toml_section = "bond", .choices = "parallel|flat-joint", .flags = kMayBeAbsent,
      DEM_SCHEMA_ENUM(M, bond_model, bond::to_string, bond::parse_bond_model)},
     {.group = "", .key = "local_damping", .unit = "1", .range = half_open(0.0, 1.0),
      .doc = "local non-viscous damping alpha (Cundall)", .toml_section = "test", DEM_SCHEMA_MEMBER(M, local_damping)},
-}};
+});
 
 }  // namespace
 
@@ -125,5 +128,53 @@ Table<ParallelBondParams> bond_fields() { return kBond; }
 Table<FlatJointParams> flat_joint_fields() { return kFlatJoint; }
 Table<WallParams> wall_fields() { return kWall; }
 Table<MaterialParams> material_fields() { return kMaterial; }
+
+namespace {
+
+template <class R>
+std::optional<std::string> set_in(Table<R> table, R& r, std::string_view name, double display_value) {
+  for (const auto& f : table) {
+    if (f.has(kNoToml) || !f.numeric() || f.type == Type::Boolean) continue;
+    if (std::string(f.section()) + "." + std::string(f.shown_key()) != name) continue;
+    const double si = display_value * f.scale;
+    const bool whole = f.type != Type::Real || f.has(kWhole);
+    if (whole && !(std::isfinite(si) && std::floor(si) == si)) return std::string("is not a whole number");
+    if (!f.range.contains(si))
+      return "outside " + f.range.text(f.scale) +
+             (f.shown_unit() == "1" || f.shown_unit().empty() ? "" : " " + std::string(f.shown_unit()));
+    const Value v = f.type == Type::Real ? Value(si)
+                    : f.type == Type::Integer ? Value(static_cast<std::int64_t>(si))
+                                              : Value(static_cast<std::uint64_t>(si));
+    if (!f.set(r, v)) return std::string("does not fit the field");
+    return std::string();
+  }
+  return std::nullopt;
+}
+
+template <class R>
+std::optional<double> get_in(Table<R> table, const R& r, std::string_view name) {
+  for (const auto& f : table)
+    if (!f.has(kNoToml) && f.numeric() && std::string(f.section()) + "." + std::string(f.shown_key()) == name)
+      return as_double(display_value(f, r));
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<double> get_material_value(const MaterialParams& m, std::string_view name) {
+  if (auto v = get_in(contact_fields(), m.contact, name)) return v;
+  if (auto v = get_in(bond_fields(), m.bond, name)) return v;
+  if (auto v = get_in(flat_joint_fields(), m.flat_joint, name)) return v;
+  if (auto v = get_in(wall_fields(), m.wall, name)) return v;
+  return get_in(material_fields(), m, name);
+}
+
+std::optional<std::string> set_material_value(MaterialParams& m, std::string_view name, double display_value) {
+  if (auto r = set_in(contact_fields(), m.contact, name, display_value)) return r;
+  if (auto r = set_in(bond_fields(), m.bond, name, display_value)) return r;
+  if (auto r = set_in(flat_joint_fields(), m.flat_joint, name, display_value)) return r;
+  if (auto r = set_in(wall_fields(), m.wall, name, display_value)) return r;
+  return set_in(material_fields(), m, name, display_value);
+}
 
 }  // namespace dem::schema

@@ -12,7 +12,7 @@ namespace {
 using SC = SimulateContext;
 constexpr unsigned kReport = kNoToml | kNoCheck;
 
-const std::array<Field<SC>, 15> kSimulateContext{{
+const auto kSimulateContext = std::to_array<Field<SC>>({
     {.group = "", .key = "mix", .unit = "", .range = any(), .doc = "mix name", .flags = kReport, DEM_SCHEMA_READ(SC, mix)},
     {.group = "", .key = "test", .unit = "", .range = any(), .doc = "the `--test` value", .flags = kReport,
      DEM_SCHEMA_READ(SC, test)},
@@ -47,7 +47,7 @@ const std::array<Field<SC>, 15> kSimulateContext{{
      .get = [](const SC& c) { return Value(c.test_seconds + c.packing->wall_seconds); }, .set = nullptr},
     {.group = "", .key = "seed", .unit = "1", .range = any(), .doc = "packing and bond-strength seed", .flags = kReport,
      DEM_SCHEMA_READ(SC, seed)},
-}};
+});
 
 }  // namespace
 

@@ -45,6 +45,16 @@ using StatsColumns = std::vector<dem::schema::Field<PointStats>>;
 void append_header(std::vector<std::string>& header, const StatsColumns& cols);
 void append_cells(std::vector<std::string>& row, const StatsColumns& cols, const PointStats& s);
 
+/// The text-table (CLI) header cells ("peak MPa") and one row's cells (the fields' digits; "\u2013" for
+/// an undefined spread).
+void append_text_header(std::vector<std::string>& header, const StatsColumns& cols);
+void append_text_cells(std::vector<std::string>& row, const StatsColumns& cols, const PointStats& s);
+/// The statistics columns of the text tables of `demcal sweep` and `demcal convergence`.
+[[nodiscard]] const StatsColumns& sweep_text_columns();
+[[nodiscard]] const StatsColumns& convergence_text_columns();
+/// "4/5": ok runs of all runs (the tables' last column).
+[[nodiscard]] std::string ok_of_runs(const PointStats& s);
+
 /// One dataset per column (SI, named by h5_attr(), units attribute "" for dimensionless columns as
 /// the study tables always wrote), one value per point.
 void write_stats_columns(hid_t group, const StatsColumns& cols, const std::vector<PointStats>& points);

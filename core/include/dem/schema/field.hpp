@@ -59,6 +59,7 @@ enum Flag : unsigned {
   kNoToml = 1u << 4,      ///< not a key of the TOML configuration
   kNoCheck = 1u << 5,     ///< range is documentation only (results: what a run measured)
   kWhole = 1u << 6,       ///< a count stored as a real (target_particles): TOML refuses 2.5
+  kSpread = 1u << 7,      ///< a sample standard deviation: NaN (null, "\u2013") below two samples
 };
 
 template <class R>
@@ -74,6 +75,8 @@ struct Field {
   std::string_view toml_section = {};  ///< TOML table; empty: group
   std::string_view h5_name = {};       ///< HDF5 attribute when it is not group_key (e.g. "bonds_broken_tension")
   std::string_view choices = {};       ///< Text: the accepted words "a|b|c"
+  std::string_view label = {};         ///< text-table column header before the unit ("peak" -> "peak MPa"); empty: display key
+  int digits = -1;                     ///< decimals in a text table (display unit); -1: 6 significant digits
   unsigned flags = 0;
   bool (*present)(const R&) = nullptr;  ///< HDF5: written only when this is true (nullptr: always)
   Type type = Type::Real;
@@ -87,6 +90,11 @@ struct Field {
   }
   [[nodiscard]] std::string_view shown_key() const { return display_key.empty() ? key : display_key; }
   [[nodiscard]] std::string_view shown_unit() const { return display_unit.empty() ? unit : display_unit; }
+  /// "peak MPa", "nu" (text tables: the label, or the display key, and the display unit unless dimensionless).
+  [[nodiscard]] std::string column_header() const {
+    const std::string_view u = shown_unit();
+    return std::string(label.empty() ? shown_key() : label) + (u.empty() || u == "1" ? "" : " " + std::string(u));
+  }
   [[nodiscard]] std::string_view section() const { return toml_section.empty() ? group : toml_section; }
   /// "bond_friction_angle_rad" (or h5_name).
   [[nodiscard]] std::string h5_attr() const {
@@ -112,6 +120,17 @@ Value display_value(const Field<R>& f, const R& r) {
   Value v = f.get(r);
   if (const auto* d = std::get_if<double>(&v)) return to_display(*d, f.scale);
   return v;
+}
+
+/// A display value as text-table text: reals with `digits` decimals (-1: 6 significant digits) and
+/// "\u2013" when not finite (an undefined spread, no usable run); counts as they are; flags yes/no;
+/// an empty word "-".
+[[nodiscard]] std::string table_text(const Value& v, int digits);
+
+/// The field's cell in a text table (display unit, the field's digits).
+template <class R>
+std::string table_cell(const Field<R>& f, const R& r) {
+  return table_text(display_value(f, r), f.digits);
 }
 
 // ---- value conversion of the members (used by DEM_SCHEMA_MEMBER) ----

@@ -39,6 +39,26 @@ void to_json(Table<R> table, const R& r, nlohmann::json& j) {
   }
 }
 
+/// Adds every field of `table` (except kNoJson) to `j` by its display key, in its display unit (the
+/// CLI's `--json`: "pb_strength_mpa"); a real that is not finite is null.
+template <class R>
+void to_display_json(Table<R> table, const R& r, nlohmann::json& j) {
+  for (const auto& f : table) {
+    if (f.has(kNoJson)) continue;
+    const Value v = display_value(f, r);
+    const auto* d = std::get_if<double>(&v);
+    nlohmann::json& obj = f.group.empty() ? j : j[std::string(f.group)];
+    obj[std::string(f.shown_key())] = d && !std::isfinite(*d) ? nlohmann::json(nullptr) : value_json(v);
+  }
+}
+
+template <class R>
+nlohmann::json display_json(Table<R> table, const R& r) {
+  nlohmann::json j = nlohmann::json::object();
+  to_display_json(table, r, j);
+  return j;
+}
+
 template <class R>
 nlohmann::json to_json(Table<R> table, const R& r) {
   nlohmann::json j = nlohmann::json::object();

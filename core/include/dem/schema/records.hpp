@@ -22,6 +22,12 @@ namespace dem::schema {
 [[nodiscard]] Table<WallParams> wall_fields();
 /// The members of MaterialParams itself: bond_model, local_damping.
 [[nodiscard]] Table<MaterialParams> material_fields();
+/// Sets the numeric material parameter with TOML name `name` ("flat_joint.cohesion_mpa",
+/// "contact.effective_modulus_gpa") from a value in its display unit: "" when set, the problem ("outside
+/// (0, 100000] MPa") when the value is refused, std::nullopt when no parameter has that name.
+[[nodiscard]] std::optional<std::string> set_material_value(MaterialParams& m, std::string_view name, double display_value);
+/// ... and its value in the display unit (std::nullopt when no parameter has that name).
+[[nodiscard]] std::optional<double> get_material_value(const MaterialParams& m, std::string_view name);
 
 // Genesis (core/src/schema/genesis_schema.cpp). JSON of the task files; TOML [specimen] and [genesis].
 [[nodiscard]] Table<GenesisOptions> genesis_fields();
