@@ -72,7 +72,7 @@ PY
     echo "$(date -u +%T) $mix $mode: UCS $fc MPa, tension $ten MPa, E $E GPa, nu 0.2; start: ${start:-command defaults}"
     nice -n 10 "$D" calibrate-properties --mix "$mix" $FJ $start --target-ucs-mpa "$fc" --target-tensile-mpa "$ten" \
       --target-e-gpa "$E" --target-poisson 0.2 --strength-tol 0.05 --e-tol 0.05 --poisson-tol 0.05 \
-      --seeds 2 --workers 2 --threads 1 --max-evals 8 --resolution coarse --cache-dir "$out/cache" \
+      --seeds 2 --workers 2 --threads 1 --max-evals 8 --resolution coarse --cache-dir "${CACHE:-$out/cache}" \
       --json > "$f.json.tmp" 2> "$f.log" || true
     [ -s "$f.json.tmp" ] && mv "$f.json.tmp" "$f.json"
   fi

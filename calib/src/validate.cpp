@@ -155,6 +155,11 @@ std::vector<std::string> ValidateSpec::validate() const {
   if (mixes.size() != lab.rows.size() || pb_strength_pa.size() != lab.rows.size())
     e.push_back("one mix and one sigma_pb per lab row");
   if (!mix_materials.empty() && mix_materials.size() != lab.rows.size()) e.push_back("one material per lab row, or none");
+  for (std::size_t i = 0; i < mix_materials.size(); ++i)
+    if (mix_materials[i].bond_model != material.bond_model)
+      e.push_back("mix " + std::to_string(i + 1) + ": another bond model than the configuration's");
+  if (bond_model != dem::bond::to_string(material.bond_model))
+    e.push_back("bond_model '" + bond_model + "' is not the material's (" + std::string(dem::bond::to_string(material.bond_model)) + ")");
   for (std::size_t i = 0; i < mixes.size() && i < pb_strength_pa.size() && (mix_materials.empty() || i < mix_materials.size());
        ++i) {
     for (auto& m : batch_problems(mixes[i], seeds, dem::with_bond_strength(material_of(i), pb_strength_pa[i]), genesis))

@@ -106,6 +106,7 @@ int run(const ValidateArgs& a) {
   }
   const dem::SimulationConfig cfg = a.config.empty() ? dem::default_simulation_config() : dem::load_simulation_config(a.config);
   s.material = cfg.material;
+  s.bond_model = std::string(dem::bond::to_string(cfg.material.bond_model));
   if (!a.calibrated.empty()) {
     Calibrated c = read_calibrated(a.calibrated, s.mixes, cfg.material);
     s.pb_strength_pa = std::move(c.pb_pa);

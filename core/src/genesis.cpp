@@ -23,7 +23,9 @@ namespace {
 
 constexpr double kGenesisDensity = 2650.0;  // kg/m3; the packing geometry does not depend on it
 constexpr int kGrowSteps = 4000;            // radius expansion (Potyondy & Cundall 2004, step 1)
-constexpr std::uint64_t kMaxRelaxSteps = 40000;
+// After GenesisOptions::max_relax_steps, a packing not yet at the stress and at rest gets this many
+// more with the secant servo (issue 14: the fine level, ~100,000 particles).
+constexpr std::uint64_t kExtensionSteps = 40000;
 constexpr std::uint64_t kCheckEvery = 250;
 // Placement tries per particle. A large particle placed late among thousands of small ones finds a
 // free spot in only a few tries in a thousand (a 50 mm cube of 10,000 Gravel A particles: about
@@ -504,6 +506,7 @@ std::string packing_key(const std::vector<SieveFraction>& fractions, const Genes
   if (o.geometry.shape == Shape::Prism || o.geometry.shape == Shape::HollowBlock) s << "|depth=" << o.geometry.depth_m;
   if (o.geometry.shape == Shape::HollowBlock)
     s << "|voids=" << o.geometry.void_count << ',' << o.geometry.void_diameter_m;
+  if (o.max_relax_steps != 40000) s << "|relax=" << o.max_relax_steps;  // the default keeps the keys of older packings
   const std::string text = s.str();
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(stream_id(text)));
@@ -522,6 +525,8 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   if (!(opt.target_porosity > 0.2 && opt.target_porosity < 0.7))
     throw InputError("genesis: target porosity " + std::to_string(opt.target_porosity) + " outside (0.2, 0.7)");
   if (!(opt.isotropic_stress_pa > 0.0)) throw InputError("genesis: isotropic stress must be > 0");
+  if (opt.max_relax_steps < kCheckEvery)
+    throw InputError("genesis: max_relax_steps " + std::to_string(opt.max_relax_steps) + " below " + std::to_string(kCheckEvery));
   if (auto e = opt.contact.validate(); !e.empty()) throw InputError("genesis: " + e.front());
   auto report = [&](const char* stage, double f) {
     if (opt.progress) opt.progress(stage, f);
@@ -651,23 +656,34 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   // with the vessel fixed (Potyondy & Cundall 2004, section 3.1, steps 2-3), so the specimen keeps its
   // nominal size. Each adjustment is followed by relaxation; the multiplier step is bounded.
   std::uint64_t relax = 0;
-  bool converged = false;
+  bool converged = false, extended = false;
   s.background_damping_per_step = 0.002;
   double multiplier = 1.0;
   const double modulus = opt.contact.effective_modulus_pa;
-  while (relax < kMaxRelaxSteps) {
+  const std::uint64_t max_relax = opt.max_relax_steps, last_relax = max_relax + kExtensionSteps;
+  double previous_sigma = std::nan(""), previous_log_multiplier = std::nan("");
+  while (relax < last_relax) {
     s.run(kCheckEvery);
     check_health(s, "isotropic stress");
     relax += kCheckEvery;
     const double sigma = mean_wall_stress(s);
     const double ubf = s.unbalanced_force_ratio();
-    report("isotropic stress", static_cast<double>(relax) / kMaxRelaxSteps);
+    report(extended ? "isotropic stress (extension)" : "isotropic stress",
+           extended ? static_cast<double>(relax - max_relax) / kExtensionSteps : static_cast<double>(relax) / max_relax);
     if (std::fabs(sigma - opt.isotropic_stress_pa) <= opt.isotropic_tolerance * opt.isotropic_stress_pa &&
         stresses_within(s, opt.isotropic_stress_pa, 3.0 * opt.isotropic_tolerance) && ubf < opt.equilibrium_ratio) {
       converged = true;
       break;
     }
     const bool in_band = std::fabs(sigma - opt.isotropic_stress_pa) <= opt.isotropic_tolerance * opt.isotropic_stress_pa;
+    if (relax >= max_relax && !extended) {
+      // At the step limit: a packing at the stress and nearly at rest is accepted as it always was;
+      // one that is not (a large, widely graded packing near jamming creeps up to the stress far more
+      // slowly than the affine estimate below assumes: the fine level stopped at 0.047 MPa) gets the
+      // extension, in which the servo's gain is the stiffness the packing has shown.
+      if (in_band && ubf < 1.5 * opt.equilibrium_ratio) break;
+      extended = true;
+    }
     if (in_band) {
       // A frictionless packing this close to jamming creeps and collapses in bursts; once the stress
       // is installed, friction switches on so the packing can come to rest at that stress.
@@ -677,7 +693,14 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
     // Linear contacts: an affine radius change eps raises the mean stress by about E_c * eps (for
     // z ~ 6, porosity ~ 0.4); step at half that rate so the packing can follow. A loose packing
     // (hardly any wall stress) is grown faster until it jams.
-    double step = (opt.isotropic_stress_pa - sigma) / (2.0 * modulus);
+    double gain = 2.0 * modulus;
+    if (extended) {  // secant: d sigma / d ln(multiplier) measured over the last check, halved
+      const double d_sigma = sigma - previous_sigma, d_log = std::log(multiplier) - previous_log_multiplier;
+      if (d_sigma > 0.0 && d_log > 0.0) gain = std::min(gain, 2.0 * d_sigma / d_log);
+      previous_sigma = sigma;
+      previous_log_multiplier = std::log(multiplier);
+    }
+    double step = (opt.isotropic_stress_pa - sigma) / gain;
     if (sigma < 0.05 * opt.isotropic_stress_pa) step = 2e-5;
     step = std::clamp(step, -1e-3, 2e-5);
     multiplier *= 1.0 + step;
@@ -689,7 +712,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   // Not converged to the strict ratio but at the stress and nearly at rest: accepted, and the achieved
   // ratio is reported with the packing. Anything worse is an error.
   if (!converged && !(in_band && final_ubf < 1.5 * opt.equilibrium_ratio))
-    throw RunError("genesis: no equilibrium at the isotropic stress after " + std::to_string(kMaxRelaxSteps) +
+    throw RunError("genesis: no equilibrium at the isotropic stress after " + std::to_string(relax) +
                    " steps (mean wall stress " + std::to_string(final_sigma / units::kMPa) +
                    " MPa, unbalanced-force ratio " + std::to_string(final_ubf) +
                    "); likely cause: an isotropic stress too high or too low for the contact stiffness");

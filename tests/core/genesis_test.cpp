@@ -81,6 +81,29 @@ TEST(Genesis, SmallCubeReachesTheIsotropicStressAndTheBulkDensity) {
   EXPECT_NE(p.key, dem::packing_key(mix.fractions, o));
 }
 
+// The fine level (Gravel A, ~100,000 particles) ran out of steps in the isotropic stage: after 40,000
+// steps its mean wall stress was 0.047 MPa against the band 0.05-0.15 MPa (the affine servo creeps up to
+// the stress of a large, widely graded packing near jamming). A step budget this small packing cannot
+// meet stands in for it: before the extension it failed with "no equilibrium at the isotropic stress";
+// now the secant servo's extension installs the stress and brings the packing to rest.
+TEST(Genesis, APackingNotAtRestAtTheStepLimitGetsTheSecantExtension) {
+  dem::GenesisOptions o;
+  o.geometry.width_m = o.geometry.height_m = 0.05;
+  o.target_particles = 300;
+  o.threads = 1;
+  o.max_relax_steps = 250;
+  const auto table = dem::load_mix_table(dem::bundled_mix_table());
+  const dem::Packing p = dem::generate_packing(table.find("Light N").fractions, o);
+  EXPECT_NEAR(p.isotropic_stress_pa, o.isotropic_stress_pa, o.isotropic_tolerance * o.isotropic_stress_pa);
+  EXPECT_LT(p.unbalanced_force_ratio, 1.5 * o.equilibrium_ratio);
+  EXPECT_GE(p.radius_m.size(), 270u);
+  dem::GenesisOptions d = o;
+  d.max_relax_steps = 40000;
+  EXPECT_NE(p.key, dem::packing_key(table.find("Light N").fractions, d)) << "the budget is in the key";
+  o.max_relax_steps = 100;
+  EXPECT_THROW((void)dem::generate_packing(table.find("Light N").fractions, o), dem::InputError);
+}
+
 // Before the fix this packing stopped at step 105 of the radius expansion ("runaway kinetic energy"):
 // a 30 mm cube of 2,000 Gravel A particles (size ratio 8) holds a few large particles drawn late,
 // which found no free place in 200 tries and were put down overlapping their neighbours. The same

@@ -60,7 +60,7 @@ TEST(Schema, JsonKeysOfTheTaskFilesKeepTheirNames) {
                                       "resolution", "target_particles", "cutoff_m", "max_size_ratio",
                                       "target_porosity", "isotropic_stress_pa", "isotropic_tolerance",
                                       "equilibrium_ratio", "min_coordination", "floaters", "bond_gap_ratio", "seed",
-                                      "threads"};
+                                      "threads", "max_relax_steps"};  // max_relax_steps: new (issue 14, the fine level)
   EXPECT_EQ(keys_of(schema::genesis_fields(), dem::GenesisOptions{}), genesis);
   const std::set<std::string> bending{"layout", "span_m", "roller_radius_m", "roller_friction",
                                       "fibre_strain_rate_per_s", "stop_fraction", "max_fibre_strain",

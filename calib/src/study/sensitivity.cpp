@@ -37,7 +37,7 @@ std::string level_name(int level) {
   }
 }
 
-std::string pct(double fraction) { return csv_number(100.0 * fraction); }
+std::string csv_percent(double fraction) { return csv_number(100.0 * fraction); }
 
 std::string short_number(double v) {
   char buf[32];
@@ -198,7 +198,7 @@ CsvText sensitivity_points_table(const SensitivityResult& r) {
     std::vector<std::string> cells{std::string(p.name), std::string(p.unit), std::to_string(pt.level),
                                    csv_number(pt.value)};
     append_cells(cells, sensitivity_columns(), pt.stats);
-    cells.insert(cells.end(), {pct(pt.peak_change), pct(pt.strain_change), pct(pt.modulus_change)});
+    cells.insert(cells.end(), {csv_percent(pt.peak_change), csv_percent(pt.strain_change), csv_percent(pt.modulus_change)});
     append_cells(cells, sensitivity_tail(), pt.stats);
     cells.push_back(std::to_string(pt.skipped ? 0 : pt.stats.runs));
     cells.push_back(pt.note);
@@ -230,7 +230,7 @@ CsvText sensitivity_ranked_table(const SensitivityResult& r) {
                                        : 100.0 * pt.modulus_change;
         row.push_back(csv_number(v));
       }
-    row.push_back(pct(e.peak_swing));
+    row.push_back(csv_percent(e.peak_swing));
     t.rows.push_back(std::move(row));
   }
   return t;

@@ -79,6 +79,7 @@ struct GenesisOptions {
   double isotropic_stress_pa = 0.1e6;       ///< installed with servo walls (Potyondy & Cundall: low)
   double isotropic_tolerance = 0.5;         ///< relative, on the mean wall stress (0.05-0.15 MPa by default)
   double equilibrium_ratio = 2e-2;          ///< mean unbalanced / mean contact force (1.5x accepted at the step limit); 2e-2 vs 2e-3 moved the coarse UCS by 0.1-0.8 % (README)
+  std::uint64_t max_relax_steps = 40000;    ///< isotropic stage at the affine servo; then up to 40,000 more with a secant servo
   int min_coordination = 3;                 ///< floaters: particles with fewer bond-able neighbours
   FloaterPolicy floaters = FloaterPolicy::Enlarge;  ///< enlarge floaters (default) or remove them
   double bond_gap_ratio = 0.1;              ///< bonds across gaps < ratio * smallest diameter ([MasonryBlockDEM])
