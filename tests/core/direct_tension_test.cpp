@@ -10,6 +10,7 @@
 #include "dem/error.hpp"
 #include "dem/genesis.hpp"
 #include "dem/lab/direct_tension.hpp"
+#include "dem/lab/loading.hpp"
 #include "dem/mix.hpp"
 
 namespace {
@@ -64,3 +65,18 @@ TEST(DirectTension, PrismBreaksInTensionBetweenTheGripsAtFOverA) {
 }
 
 }  // namespace
+
+// The stop rule of every load-point test. A coarse flat-jointed Gravel N cube starts its tension test
+// at -4,080 N on the grips (genesis' isotropic stress locked in by the bonds) and peaks at 40,320 N:
+// "ten times the first reading" was 40,805 N, so the rule never fired and the run went on to the
+// strain limit (750 s instead of 20 s, same peak). A first reading of the other sign is overcome, not scaled.
+TEST(StopRule, APreCompressedSpecimenStopsAfterItsTensilePeak) {
+  const dem::lab::PeakDropRule rule{0.7, 1.0, true};
+  EXPECT_TRUE(rule(40320.0, -4080.0, 1500.0, true));
+  EXPECT_FALSE(rule(40320.0, -4080.0, 1500.0, false)) << "no bond broken: a grip losing contact";
+  EXPECT_FALSE(rule(40320.0, -4080.0, 30000.0, true)) << "still above 0.7 x peak";
+  EXPECT_FALSE(rule(3000.0, -4080.0, 1000.0, true)) << "the initial compression is not yet overcome";
+  EXPECT_FALSE(rule(40320.0, 4080.0, 1500.0, true)) << "a positive first reading still needs ten times itself";
+  EXPECT_TRUE(rule(40900.0, 4080.0, 1500.0, true));
+  EXPECT_FALSE(rule(5.0, 0.0, 1.0, true)) << "below ten times the floor";
+}

@@ -20,7 +20,12 @@ std::string_view to_string(LoadingStatus s) {
 }
 
 bool PeakDropRule::operator()(double peak, double first, double load, bool broken) const {
-  return peak > 10.0 * std::max(first, floor) && load < fraction * peak && (broken || !needs_breaks);
+  // A first reading of the other sign (a specimen that starts pre-compressed in a tension test: the
+  // bonds lock in genesis' isotropic stress, -4 kN on the grips of a coarse 150 mm cube) is a load to
+  // overcome, not a scale: ten times its size stopped no weak specimen (a flat-jointed Gravel N with
+  // a 40 kN peak ran to the strain limit, 750 s instead of 20 s).
+  const bool clear = first >= 0.0 ? peak > 10.0 * std::max(first, floor) : peak > std::max(-first, 10.0 * floor);
+  return clear && load < fraction * peak && (broken || !needs_breaks);
 }
 
 std::size_t record_load_point(const System& s, LoadPoint point, std::vector<LoadPoint>& curve) {

@@ -49,7 +49,7 @@ class LoadPointProbe : public LoadingProbe {
     if (opt_.progress) opt_.progress(load_progress(last_, curve_.back(), st));
   }
   bool stop(const System& s, const LoadingState& st) override {
-    return stop_(st.peak, std::fabs(initial_force_), last_.force_n, !s.bonds.events.empty());
+    return stop_(st.peak, initial_force_, last_.force_n, !s.bonds.events.empty());
   }
 
  protected:

@@ -120,7 +120,8 @@ class LoadingProbe {
   [[nodiscard]] virtual bool record_at_limit() const { return true; }
 };
 
-/// The usual stop rule: a clear peak (> 10 x max(first reading, floor)) and the load now below
+/// The usual stop rule: a clear peak (> 10 x max(first reading, floor); a first reading of the
+/// other sign must be exceeded in size, and 10 x floor) and the load now below
 /// fraction x peak; with `needs_breaks` only once a bond has broken (a drop without a break is a
 /// platen losing a contact or an oscillation, not the post-peak).
 struct PeakDropRule {
