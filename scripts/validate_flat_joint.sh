@@ -44,7 +44,7 @@ run() {  # tag, extra flags
   local tag=$1; shift
   [ -s "$out/coarse_$tag.json" ] && { echo "kept $out/coarse_$tag.json"; return; }
   nice -n 10 "$D" validate datasets/lab_table2_ec2.csv "$@" --properties "$props" --resolution coarse --seeds 1 \
-    --threads "${RUNS_AT_ONCE:-2}" --cache-dir "$out/cache" --json > "$out/coarse_$tag.json.tmp" 2> "$out/coarse_$tag.log"
+    --threads "${RUNS_AT_ONCE:-2}" --cache-dir "${CACHE:-$out/cache}" --json > "$out/coarse_$tag.json.tmp" 2> "$out/coarse_$tag.log"
   mv "$out/coarse_$tag.json.tmp" "$out/coarse_$tag.json"
 }
 run parallel_tension_splitting_flexural --calibrated datasets/dem_table2_coarse.csv

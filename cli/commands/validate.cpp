@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -54,8 +55,19 @@ Calibrated read_calibrated(const std::filesystem::path& path, const std::vector<
   const std::size_t pb = t.require_column("pb_strength_mpa");
   std::vector<std::size_t> material_cols;
   Calibrated out;
+  std::set<std::string> sections;  // the TOML sections of the material: contact, bond, flat_joint, wall, test
+  auto add = [&](auto table) {
+    for (const auto& f : table) sections.insert(std::string(f.section()));
+  };
+  add(dem::schema::contact_fields());
+  add(dem::schema::bond_fields());
+  add(dem::schema::flat_joint_fields());
+  add(dem::schema::wall_fields());
+  add(dem::schema::material_fields());
   for (std::size_t c = 0; c < t.header.size(); ++c) {
-    if (t.header[c].find('.') == std::string::npos) continue;  // other columns (aggregate, notes) are not read
+    const std::size_t dot = t.header[c].find('.');
+    // other columns (aggregate, frac_0.5_4, notes) are not read
+    if (dot == std::string::npos || !sections.count(t.header[c].substr(0, dot))) continue;
     dem::MaterialParams probe = base;
     if (!dem::schema::set_material_value(probe, t.header[c], 1.0))
       throw dem::InputError(dem::location(path, t.header_line, t.header[c]) +
