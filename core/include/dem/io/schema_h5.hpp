@@ -76,14 +76,14 @@ void read_attrs(hid_t loc, schema::Table<R> table, R& r, std::string_view where)
 /// `where` when a dataset is missing or its length is not `count`.
 template <class R>
 void read_columns(hid_t loc, schema::Table<R> table, std::vector<R>& rows, std::size_t count, std::string_view where) {
-  rows.resize(count);
   for (const auto& f : table) {
     if (f.has(schema::kNoH5) || !f.set) continue;
     const std::string name = f.h5_attr();
-    auto length_check = [&](std::size_t n) {
+    auto length_check = [&](std::size_t n) {  // before any allocation: `count` comes from the file
       if (n != count)
         throw InputError(std::string(where) + ": dataset '" + name + "' has " + std::to_string(n) + " rows, expected " +
                          std::to_string(count));
+      rows.resize(count);
     };
     bool fits = true;
     if (f.type == schema::Type::Text) {
