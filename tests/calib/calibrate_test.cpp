@@ -177,7 +177,9 @@ TEST(History, RoundTripsEveryEvaluationAndNamesTheFileOfAMissingAttribute) {
     const auto &a = h.records[i], &b = back.records[i];
     EXPECT_EQ(b.sigma_pb_pa, a.sigma_pb_pa) << i;
     EXPECT_EQ(std::isnan(b.mean_peak_pa), std::isnan(a.mean_peak_pa)) << i;
-    if (!std::isnan(a.mean_peak_pa)) EXPECT_EQ(b.mean_peak_pa, a.mean_peak_pa) << i;
+    if (!std::isnan(a.mean_peak_pa)) {
+      EXPECT_EQ(b.mean_peak_pa, a.mean_peak_pa) << i;
+    }
     EXPECT_EQ(b.wall_seconds, a.wall_seconds) << i;
     EXPECT_EQ(b.run_ok, a.run_ok) << i;
     EXPECT_EQ(b.messages, a.messages) << i;
