@@ -203,6 +203,8 @@ std::string inputs_json(const CalibrationOptions& o) {
   // Measurement spheres read a stress profile and change no peak: a history written before the
   // uniaxial JSON carried them resumes.
   j["uniaxial"].erase("measure_spheres");
+  // So does one written before the genesis step budget existed, while the budget is at its default.
+  if (g.max_relax_steps == dem::GenesisOptions{}.max_relax_steps) j["genesis"].erase("max_relax_steps");
   if (s.backend == Backend::StandIn) {
     StandInLaw law = s.standin;
     law.delay_s = 0.0;  // timing only: a resumed test may run without the delay

@@ -137,6 +137,15 @@ TEST(History, CarriesTheCommonRootAttributesAndReadsTheOldNames) {
   }
 }
 
+TEST(History, InputsOfAHistoryWrittenBeforeTheGenesisStepBudgetStillMatch) {
+  auto o = standin_options("Gravel A", fresh_dir("inputs_budget"));
+  const auto j = nlohmann::json::parse(calib::inputs_json(o));
+  EXPECT_FALSE(j.at("genesis").contains("max_relax_steps")) << "at its default the budget is not an input";
+  EXPECT_TRUE(j.at("genesis").contains("isotropic_stress_pa"));
+  o.spec.genesis.max_relax_steps = 80000;
+  EXPECT_EQ(nlohmann::json::parse(calib::inputs_json(o)).at("genesis").at("max_relax_steps"), 80000);
+}
+
 TEST(History, RoundTripsEveryEvaluationAndNamesTheFileOfAMissingAttribute) {
   const fs::path dir = fresh_dir("history_roundtrip");
   calib::History h;
