@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "dem/error.hpp"
+#include "dem/schema/from_display.hpp"
 #include "dem/schema/records.hpp"
 #include "dem/units.hpp"
 #include "dem/validate.hpp"
@@ -92,21 +93,19 @@ struct Reader {
     else if (auto d = n->value_exact<double>()) v = *d;
     const bool whole = f.type != schema::Type::Real || f.has(schema::kWhole);
     if (!v) fail(*n, name, whole ? "expected a whole number" : "expected a number");
-    if (whole && !validate::is_whole(*v)) {
+    schema::FromDisplay d = schema::from_display(f, *v);
+    if (d.problem == schema::FromDisplay::Problem::NotWhole) {
       std::ostringstream s;
       s << "value " << *v << " is not a whole number";
       fail(*n, name, s.str());
     }
-    const double si = *v * f.scale;
-    if (!f.range.contains(si)) {
+    if (d.problem == schema::FromDisplay::Problem::OutOfRange) {
       std::ostringstream s;
       s << "value " << *v << " outside " << f.range.text(f.scale);
       if (f.shown_unit() != "1" && !f.shown_unit().empty()) s << " " << f.shown_unit();
       fail(*n, name, s.str());
     }
-    if (f.type == schema::Type::Integer) return schema::Value(static_cast<std::int64_t>(si));
-    if (f.type == schema::Type::Unsigned) return schema::Value(static_cast<std::uint64_t>(si));
-    return schema::Value(si);
+    return std::move(d.value);
   }
 
   /// Every field of `table` in TOML section `name` into `r`, except the keys in `elsewhere` (read by

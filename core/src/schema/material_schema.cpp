@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "dem/schema/from_display.hpp"
 #include "dem/schema/records.hpp"
 #include "dem/units.hpp"
 
@@ -136,16 +137,12 @@ std::optional<std::string> set_in(Table<R> table, R& r, std::string_view name, d
   for (const auto& f : table) {
     if (f.has(kNoToml) || !f.numeric() || f.type == Type::Boolean) continue;
     if (std::string(f.section()) + "." + std::string(f.shown_key()) != name) continue;
-    const double si = display_value * f.scale;
-    const bool whole = f.type != Type::Real || f.has(kWhole);
-    if (whole && !(std::isfinite(si) && std::floor(si) == si)) return std::string("is not a whole number");
-    if (!f.range.contains(si))
+    const FromDisplay d = from_display(f, display_value);
+    if (d.problem == FromDisplay::Problem::NotWhole) return std::string("is not a whole number");
+    if (d.problem == FromDisplay::Problem::OutOfRange)
       return "outside " + f.range.text(f.scale) +
              (f.shown_unit() == "1" || f.shown_unit().empty() ? "" : " " + std::string(f.shown_unit()));
-    const Value v = f.type == Type::Real ? Value(si)
-                    : f.type == Type::Integer ? Value(static_cast<std::int64_t>(si))
-                                              : Value(static_cast<std::uint64_t>(si));
-    if (!f.set(r, v)) return std::string("does not fit the field");
+    if (!f.set(r, d.value)) return std::string("does not fit the field");
     return std::string();
   }
   return std::nullopt;
