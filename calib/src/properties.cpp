@@ -120,6 +120,9 @@ double prior_elasticity(MacroProperty q, CalibratedParameter p) {
   switch (q) {
     case MacroProperty::YoungModulus:
       return p == CalibratedParameter::Modulus ? 1.0 : p == CalibratedParameter::StiffnessRatio ? -0.3 : 0.0;
+    // (The flat joint's nu follows kn/ks more steeply: fitted 0.95 over Gravel A's coarse stiffness stage,
+    // secants 0.97 and 1.12 in Light N's, docs/validation/flat_joint.md; the prior keeps 0.6 so that the
+    // measured Table 2 campaigns are what this code gives, and the Broyden update learns it.)
     case MacroProperty::PoissonRatio: return p == CalibratedParameter::StiffnessRatio ? 0.6 : 0.0;
     case MacroProperty::CompressiveStrength:
       return p == CalibratedParameter::StrengthScale ? 1.0 : p == CalibratedParameter::Cohesion ? 0.5
@@ -268,6 +271,8 @@ struct StageRun {
   std::map<std::vector<double>, std::size_t> memo;  // y -> index into all
   std::vector<double> lower, upper;      // bounds on y
   bool needs_tensile = false;
+  Eigen::MatrixXd start_jacobian;        // the Newton steps' first Jacobian; empty: prior_jacobian()
+  const PropertyEvaluation* reuse = nullptr;  // an evaluation at the start material with every stage property
 
   std::size_t n() const { return stage.parameters.size(); }
 
@@ -342,6 +347,18 @@ struct StageRun {
     e.poisson_ratio = mean_of(poisson);
     e.ucs_pa = mean_of(ucs);
     e.tensile_pa = mean_of(tensile);
+    score(e);
+    e.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    all.push_back(std::move(e));
+    mine.push_back(all.size() - 1);
+    memo.emplace(y, all.size() - 1);
+    if (o.on_evaluation) o.on_evaluation(all.back(), stage);
+    return all.back();
+  }
+
+  // rel_errors and within_tolerance of e on this stage's properties.
+  void score(PropertyEvaluation& e) const {
+    e.rel_errors.clear();
     e.within_tolerance = true;
     for (MacroProperty p : stage.properties) {
       const double v = e.value(p);
@@ -349,12 +366,24 @@ struct StageRun {
       e.rel_errors.push_back(err);
       e.within_tolerance = e.within_tolerance && std::isfinite(err) && std::fabs(err) <= o.targets.tolerance(p);
     }
-    e.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  // The start taken from an earlier stage's evaluation at the same material (no runs: its runs were counted there).
+  void adopt(const PropertyEvaluation& src, const std::vector<double>& y) {
+    PropertyEvaluation e = src;
+    e.stage = stage_index;
+    e.index = 1;
+    e.step = "start (earlier evaluation)";
+    e.parameters.clear();
+    for (double v : y) e.parameters.push_back(std::exp(v));
+    e.runs = e.ok_runs = 0;
+    e.wall_seconds = 0.0;
+    e.messages.clear();
+    score(e);
     all.push_back(std::move(e));
     mine.push_back(all.size() - 1);
     memo.emplace(y, all.size() - 1);
     if (o.on_evaluation) o.on_evaluation(all.back(), stage);
-    return all.back();
   }
 
   std::vector<double> y_of(const PropertyEvaluation& e) const {
@@ -370,8 +399,8 @@ struct StageRun {
     return r;
   }
 
-  static bool usable(const PropertyEvaluation& e) {
-    return e.ok_runs > 0 && std::all_of(e.rel_errors.begin(), e.rel_errors.end(), [](double v) { return std::isfinite(v); });
+  static bool usable(const PropertyEvaluation& e) {  // a finite value needs a usable run
+    return std::all_of(e.rel_errors.begin(), e.rel_errors.end(), [](double v) { return std::isfinite(v); });
   }
 
   Eigen::MatrixXd prior_jacobian() const {
@@ -397,9 +426,9 @@ struct StageRun {
   // after kMaxBroyden steps. Returns the last Newton step taken from the best point (COBYLA's scale).
   std::vector<double> newton_broyden() {
     constexpr int kMaxBroyden = 6;
-    Eigen::MatrixXd J = prior_jacobian();
+    Eigen::MatrixXd J = start_jacobian.size() > 0 ? start_jacobian : prior_jacobian();
     std::vector<double> last_step(n(), 0.1);
-    const char* label = "prior Newton";
+    const char* label = start_jacobian.size() > 0 ? "fitted Newton" : "prior Newton";
     int misses = 0;
     for (int k = 0; k < kMaxBroyden && !done(); ++k) {
       const std::size_t from = best();
@@ -529,7 +558,8 @@ struct StageRun {
     }
     needs_tensile = std::find(stage.properties.begin(), stage.properties.end(), MacroProperty::TensileStrength) !=
                     stage.properties.end();
-    evaluate(y0, "start");
+    if (reuse) adopt(*reuse, y0);
+    else evaluate(y0, "start");
     std::string note;
     const std::vector<double> last_step = newton_broyden();
     if (!done()) {
@@ -554,6 +584,50 @@ struct StageRun {
     return out;
   }
 };
+
+// Every stage's parameters and properties in one stage, in stage order.
+StageSpec joint_stage(const std::vector<StageSpec>& stages) {
+  StageSpec j{"joint", {}, {}};
+  for (const StageSpec& s : stages) {
+    j.parameters.insert(j.parameters.end(), s.parameters.begin(), s.parameters.end());
+    j.properties.insert(j.properties.end(), s.properties.begin(), s.properties.end());
+  }
+  return j;
+}
+
+// d ln(property_i) / d ln(parameter_j) fitted to the evaluations that measured property i (least
+// squares on ln values, centred, so the intercept drops out), pulled towards the prior by a small
+// ridge: a parameter the evaluations did not move (or moved only together with another) keeps its
+// prior elasticity, one they moved gets the measured one (Hoerl & Kennard 1970, ridge regression).
+Eigen::MatrixXd joint_jacobian(const std::vector<PropertyEvaluation>& evals, const StageSpec& joint) {
+  constexpr double kRidge = 1e-3;  // in ln(parameter)^2: far below a stage's spread of ln values (0.01-1)
+  const auto m = static_cast<Eigen::Index>(joint.parameters.size());
+  Eigen::MatrixXd J(m, m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const MacroProperty q = joint.properties[static_cast<std::size_t>(i)];
+    Eigen::VectorXd prior(m);
+    for (Eigen::Index j = 0; j < m; ++j) prior(j) = prior_elasticity(q, joint.parameters[static_cast<std::size_t>(j)]);
+    std::vector<const PropertyEvaluation*> rows;
+    for (const auto& e : evals)
+      if (std::isfinite(e.value(q)) && e.value(q) > 0.0) rows.push_back(&e);
+    if (rows.size() < 2) {
+      J.row(i) = prior.transpose();
+      continue;
+    }
+    Eigen::MatrixXd Y(static_cast<Eigen::Index>(rows.size()), m);
+    Eigen::VectorXd b(static_cast<Eigen::Index>(rows.size()));
+    for (Eigen::Index r = 0; r < Y.rows(); ++r) {
+      for (Eigen::Index j = 0; j < m; ++j)
+        Y(r, j) = std::log(get_parameter(rows[static_cast<std::size_t>(r)]->material, joint.parameters[static_cast<std::size_t>(j)]));
+      b(r) = std::log(rows[static_cast<std::size_t>(r)]->value(q));
+    }
+    Y.rowwise() -= Y.colwise().mean();
+    b.array() -= b.mean();
+    const Eigen::MatrixXd A = Y.transpose() * Y + kRidge * Eigen::MatrixXd::Identity(m, m);
+    J.row(i) = A.ldlt().solve(Y.transpose() * b + kRidge * prior).transpose();
+  }
+  return J;
+}
 
 }  // namespace
 
@@ -582,16 +656,31 @@ PropertyCalibrationResult calibrate_properties(const PropertyCalibrationOptions&
     }
     return true;
   };
+  bool stages_converged = false;
   for (int round = 0; round < kStageRounds; ++round) {
     const std::size_t first = res.stages.size();
     for (const StageSpec& spec : stages) {
-      StageRun run{o, executor, spec, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false};
+      StageRun run{o, executor, spec, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false, {}, nullptr};
       res.stages.push_back(run.solve());
       res.material = res.evaluations[res.stages.back().best_evaluation].material;
     }
-    const bool stages_converged = std::all_of(res.stages.begin() + static_cast<std::ptrdiff_t>(first), res.stages.end(),
-                                              [](const StageResult& r) { return r.converged; });
+    stages_converged = std::all_of(res.stages.begin() + static_cast<std::ptrdiff_t>(first), res.stages.end(),
+                                   [](const StageResult& r) { return r.converged; });
     if (stages.size() < 2 || !stages_converged || all_within(res.evaluations[res.stages.back().best_evaluation])) break;
+  }
+  // Still one target out after the rounds, every stage converging on its own: the stages move each
+  // other's targets (the coarse Light N flat joint: c raises nu, kn/ks lowers the UCS), and taken in turn
+  // they can diverge. One joint stage over every parameter and target then solves them together, from a
+  // Jacobian fitted to every evaluation so far (joint_jacobian) and started at the last stage's best.
+  if (stages.size() >= 2 && stages_converged && !all_within(res.evaluations[res.stages.back().best_evaluation])) {
+    const StageSpec joint = joint_stage(stages);
+    StageRun run{o, executor, joint, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false, {}, nullptr};
+    run.start_jacobian = joint_jacobian(res.evaluations, joint);
+    const PropertyEvaluation& last = res.evaluations[res.stages.back().best_evaluation];
+    if (std::all_of(joint.properties.begin(), joint.properties.end(), [&](MacroProperty p) { return std::isfinite(last.value(p)); }))
+      run.reuse = &last;
+    res.stages.push_back(run.solve());
+    res.material = res.evaluations[res.stages.back().best_evaluation].material;
   }
   static_cast<MacroValues&>(res) = res.evaluations[res.stages.back().best_evaluation];
   res.converged = std::all_of(res.stages.begin(), res.stages.end(), [](const StageResult& r) { return r.converged; });

@@ -253,7 +253,8 @@ void run_standin(const UcsTask& t, const dem::Packing& packing, UcsOutcome& out)
   dem::lab::visit(t.test, [&]<class T>() {
     const auto results = T::result_fields();
     if (T::compressive)
-      out.peak_stress_pa = law.reference_peak_pa * strength * std::pow(rho, law.cohesion_exponent) * f;
+      out.peak_stress_pa = law.reference_peak_pa * strength * std::pow(rho, law.cohesion_exponent) *
+                           std::pow(kappa, law.ucs_stiffness_exponent) * f;
     else
       out.peak_stress_pa = law.reference_tensile_pa * strength * std::pow(rho, law.tensile_cohesion_exponent) * f;
     if (dem::schema::find(results, "young_modulus_pa"))
@@ -261,7 +262,8 @@ void run_standin(const UcsTask& t, const dem::Packing& packing, UcsOutcome& out)
                              std::pow(kappa, law.young_ratio_exponent) * f;
     if (dem::schema::find(results, "poisson_ratio"))
       out.poisson_ratio = law.reference_poisson * std::pow(kappa, law.poisson_ratio_exponent) *
-                          std::pow(bond_ratio, law.poisson_strength_exponent) * f;
+                          std::pow(bond_ratio, law.poisson_strength_exponent) *
+                          std::pow(rho, law.poisson_cohesion_exponent) * f;
   });
   out.ok = std::isfinite(out.peak_stress_pa) && out.peak_stress_pa > 0.0 && std::isfinite(out.young_modulus_pa);
   out.peak_found = out.ok;
@@ -343,7 +345,9 @@ std::vector<std::string> StandInLaw::validate() const {
                                 {"tensile_cohesion_exponent", tensile_cohesion_exponent},
                                 {"young_ratio_exponent", young_ratio_exponent},
                                 {"poisson_ratio_exponent", poisson_ratio_exponent},
-                                {"poisson_strength_exponent", poisson_strength_exponent}})
+                                {"poisson_strength_exponent", poisson_strength_exponent},
+                                {"poisson_cohesion_exponent", poisson_cohesion_exponent},
+                                {"ucs_stiffness_exponent", ucs_stiffness_exponent}})
     if (!(std::isfinite(v) && std::fabs(v) <= 5.0)) e.push_back(std::string("standin.") + name + " must be in [-5, 5]");
   if (!(packing_spread >= 0.0 && packing_spread <= 0.5))
     e.push_back("standin.packing_spread = " + std::to_string(packing_spread) + " outside [0, 0.5]");

@@ -164,6 +164,44 @@ TEST(Properties, TheStagesRunAgainWhenTheStrengthStageMovesAnEarlierTarget) {
   EXPECT_EQ(calib::calibrate_properties(o, ex).stages.size(), 2u);
 }
 
+TEST(Properties, AJointStageMeetsTargetsThatStagesTakenInTurnPushApart) {
+  // The coarse Light N flat joint's couplings (docs/validation/flat_joint.md): nu ~ (c / sigma_c)^0.6,
+  // UCS ~ (kn/ks)^-0.6. Stages in turn: the strength stage's c moves nu by 0.6 d ln(c), the stiffness
+  // stage answers with d ln(kn/ks) = -d ln(c), which moves the UCS by +0.6 d ln(c), and the strength
+  // stage answers with about 1.4x the first c step (sigma_t pins sigma_c, so c carries the UCS alone at
+  // d ln UCS / d ln c = 0.45): each round pushes further. A joint Newton step over the four parameters
+  // sees the couplings and meets all four targets.
+  calib::LocalExecutor ex(2);
+  auto o = recovery_options(ex);
+  o.spec.standin.poisson_cohesion_exponent = 0.6;
+  o.spec.standin.ucs_stiffness_exponent = -0.6;
+  o.targets = targets_of(o.spec, truth(), ex);
+  o.targets.strength_tolerance = 0.05;
+  const auto r = calib::calibrate_properties(o, ex);
+  ASSERT_EQ(r.stages.size(), 5u);
+  EXPECT_EQ(r.stages[4].spec.name, "joint");
+  EXPECT_EQ(r.stages[4].spec.parameters.size(), 4u);
+  // Every stage of both rounds met its own targets, yet a target was out after the second round.
+  for (std::size_t s = 0; s < 4; ++s) EXPECT_TRUE(r.stages[s].converged) << s;
+  const auto& after_rounds = r.evaluations[r.stages[3].best_evaluation];
+  const double nu_err = std::fabs(after_rounds.poisson_ratio / *o.targets.poisson_ratio - 1.0);
+  EXPECT_GT(nu_err, o.targets.poisson_tolerance);
+  // The joint stage starts at that evaluation without running it again and converges in a few steps
+  // (2 here: the fitted Jacobian is the law's; from the prior Jacobian alone, tried: 5).
+  const auto& joint_start = r.evaluations[r.evaluations.size() - r.stages[4].evaluations];
+  EXPECT_EQ(joint_start.step, "start (earlier evaluation)");
+  EXPECT_EQ(joint_start.runs, 0u);
+  EXPECT_EQ(joint_start.poisson_ratio, after_rounds.poisson_ratio);
+  ASSERT_TRUE(r.converged) << r.stages[4].status;
+  EXPECT_LE(r.stages[4].evaluations, 4u);
+  for (auto p : {MacroProperty::YoungModulus, MacroProperty::PoissonRatio, MacroProperty::CompressiveStrength,
+                 MacroProperty::TensileStrength})
+    EXPECT_LE(std::fabs(r.rel_error(p)), o.targets.tolerance(p)) << calib::to_string(p);
+  std::size_t runs = 0;
+  for (const auto& e : r.evaluations) runs += e.runs;
+  EXPECT_EQ(r.total_runs, runs);
+}
+
 TEST(Properties, TheFittedJacobianIsTheLawsElasticities) {
   // From a far start the stiffness stage needs >= 3 evaluations, enough to fit the Jacobian.
   calib::LocalExecutor ex(2);

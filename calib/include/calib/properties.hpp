@@ -37,6 +37,15 @@
 /// tensile ratio beyond the parallel-bond limit: the best compromise is reported, not converged).
 /// Failed runs are data; an evaluation with no usable run counts as far off (t = 50).
 ///
+/// Rounds and the joint stage: when every stage met its own targets but a later stage moved an earlier
+/// stage's target out of its tolerance, the stages run once more from the calibrated material (at most
+/// 2 rounds). If a target is still out after that, one "joint" stage solves every parameter against
+/// every target at once (4 x 4 for E, nu, UCS, sigma_t), the same search as above, its first Jacobian
+/// fitted to every evaluation so far (a ridge towards the prior: a direction no evaluation moved keeps
+/// the prior's elasticity) and its start the last stage's best evaluation (no new runs). Stages taken
+/// in turn diverge when the couplings are strong (the coarse Light N flat joint: c raises nu, kn/ks
+/// lowers the UCS; docs/validation/flat_joint.md); a joint Newton step sees them.
+///
 /// After the stages, the strength stage's UCS runs also give E and nu at the final micro-parameters;
 /// the result reports every target's error there (bond strengths change the pre-peak micro-cracking,
 /// so E can move slightly after the stiffness stage).
@@ -96,7 +105,7 @@ struct PropertyTargets {
 
 /// One stage: its free micro-parameters and its target properties (as many as parameters).
 struct StageSpec {
-  std::string name;  ///< "stiffness" | "strength"
+  std::string name;  ///< "stiffness" | "strength" | "joint"
   std::vector<CalibratedParameter> parameters;
   std::vector<MacroProperty> properties;
 };
@@ -138,7 +147,7 @@ struct MacroValues {
 struct PropertyEvaluation : MacroValues {
   std::size_t stage = 0;               ///< index into PropertyCalibrationResult::stages
   std::size_t index = 0;               ///< 1-based within the stage
-  std::string step;                    ///< "start" | "prior Newton" | "Broyden" | "cobyla"
+  std::string step;                    ///< "start" | "start (earlier evaluation)" (runs 0) | "prior Newton" | "fitted Newton" (joint) | "Broyden" | "cobyla"
   std::vector<double> parameters;      ///< the stage's parameters, SI
   dem::MaterialParams material;
   std::vector<double> rel_errors;      ///< per stage property: simulated / target - 1 (NaN: no usable run)

@@ -75,6 +75,12 @@ struct StandInLaw {
   /// whose bonds crack before the peak, so nu rises as the bonds weaken (the flat joint's +21.8 % nu in
   /// its strength stage, docs/validation/flat_joint.md): a strength stage that moves nu.
   double poisson_strength_exponent = 0.0;
+  /// d ln(nu) / d ln((c / sigma_c) / reference_cohesion_ratio) and d ln(UCS) / d ln((kn/ks) /
+  /// reference_stiffness_ratio): 0 for the parallel bond. The coarse Light N flat joint measured about
+  /// +0.56 and -0.61 (docs/validation/flat_joint.md): the couplings that make stiffness and strength
+  /// stages taken in turn move each other's targets further each round (calibrate_properties' joint stage).
+  double poisson_cohesion_exponent = 0.0;
+  double ucs_stiffness_exponent = 0.0;
   double fail_below_pa = 0.0;        ///< runs with sigma_pb below this report ok = false (failure tests)
   std::uint64_t fail_genesis_seed = 0;  ///< this packing seed's genesis fails (RunError); 0: none
   double delay_s = 0.0;              ///< sleep per run (interruption tests), >= 0
