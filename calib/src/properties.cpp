@@ -272,7 +272,7 @@ struct StageRun {
   std::vector<double> lower, upper;      // bounds on y
   bool needs_tensile = false;
   Eigen::MatrixXd start_jacobian;        // the Newton steps' first Jacobian; empty: prior_jacobian()
-  const PropertyEvaluation* reuse = nullptr;  // an evaluation at the start material with every stage property
+  std::optional<std::size_t> reuse;      // index into `all` of an evaluation at the start material with every stage property
 
   std::size_t n() const { return stage.parameters.size(); }
 
@@ -369,8 +369,8 @@ struct StageRun {
   }
 
   // The start taken from an earlier stage's evaluation at the same material (no runs: its runs were counted there).
-  void adopt(const PropertyEvaluation& src, const std::vector<double>& y) {
-    PropertyEvaluation e = src;
+  void adopt(std::size_t source, const std::vector<double>& y) {
+    PropertyEvaluation e = all[source];  // a copy: the push below may move `all`
     e.stage = stage_index;
     e.index = 1;
     e.step = "start (earlier evaluation)";
@@ -660,7 +660,7 @@ PropertyCalibrationResult calibrate_properties(const PropertyCalibrationOptions&
   for (int round = 0; round < kStageRounds; ++round) {
     const std::size_t first = res.stages.size();
     for (const StageSpec& spec : stages) {
-      StageRun run{o, executor, spec, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false, {}, nullptr};
+      StageRun run{o, executor, spec, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false, {}, std::nullopt};
       res.stages.push_back(run.solve());
       res.material = res.evaluations[res.stages.back().best_evaluation].material;
     }
@@ -674,11 +674,12 @@ PropertyCalibrationResult calibrate_properties(const PropertyCalibrationOptions&
   // Jacobian fitted to every evaluation so far (joint_jacobian) and started at the last stage's best.
   if (stages.size() >= 2 && stages_converged && !all_within(res.evaluations[res.stages.back().best_evaluation])) {
     const StageSpec joint = joint_stage(stages);
-    StageRun run{o, executor, joint, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false, {}, nullptr};
+    StageRun run{o, executor, joint, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false, {}, std::nullopt};
     run.start_jacobian = joint_jacobian(res.evaluations, joint);
-    const PropertyEvaluation& last = res.evaluations[res.stages.back().best_evaluation];
-    if (std::all_of(joint.properties.begin(), joint.properties.end(), [&](MacroProperty p) { return std::isfinite(last.value(p)); }))
-      run.reuse = &last;
+    const std::size_t last = res.stages.back().best_evaluation;
+    if (std::all_of(joint.properties.begin(), joint.properties.end(),
+                    [&](MacroProperty p) { return std::isfinite(res.evaluations[last].value(p)); }))
+      run.reuse = last;
     res.stages.push_back(run.solve());
     res.material = res.evaluations[res.stages.back().best_evaluation].material;
   }

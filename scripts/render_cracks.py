@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Renders where the bonds of a lab test broke: a front view (along y, x across, z up, parallel
+projection) of the `breaks` block of a demcal XDMF sidecar, each break a small sphere coloured by its
+mode (tension red, shear blue), over the specimen's particles as faint grey spheres. Shear bands show
+as inclined bands of breaks, axial splitting as vertical ones.
+
+Usage: pvbatch scripts/render_cracks.py run.xdmf picture.png ["title"]
+(needs an X display for pvbatch, e.g. `Xvfb :57 & DISPLAY=:57`; docs/visualisation.md)
+"""
+import sys
+
+import paraview.simple as pv
+
+xdmf, picture = sys.argv[1], sys.argv[2]
+title = sys.argv[3] if len(sys.argv) > 3 else ""
+reader = pv.XDMFReader(FileNames=[xdmf])
+reader.UpdatePipeline()
+
+view = pv.CreateView("RenderView")
+view.ViewSize = [900, 900]
+view.Background = [1, 1, 1]
+view.OrientationAxesVisibility = 0
+try:
+    view.UseColorPaletteForBackground = 0
+except AttributeError:
+    pass
+
+parts = pv.ExtractBlock(Input=reader)
+parts.Selectors = ["/Root/particles"]
+pg = pv.Glyph(Input=parts, GlyphType="Sphere")
+pg.ScaleArray = ["POINTS", "radius_m"]
+pg.ScaleFactor = 2.0
+pg.GlyphMode = "All Points"
+pd = pv.Show(pg, view)
+pv.ColorBy(pd, None)
+pd.AmbientColor = pd.DiffuseColor = [0.75, 0.75, 0.75]
+pd.Opacity = 0.08
+
+breaks = pv.ExtractBlock(Input=reader)
+breaks.Selectors = ["/Root/breaks"]
+bg = pv.Glyph(Input=breaks, GlyphType="Sphere")
+bg.ScaleArray = ["POINTS", "No scale array"]
+bg.ScaleFactor = 0.003  # 3 mm spheres
+bg.GlyphMode = "All Points"
+bd = pv.Show(bg, view)
+pv.ColorBy(bd, ("POINTS", "mode"))
+lut = pv.GetColorTransferFunction("mode")
+lut.InterpretValuesAsCategories = 1
+lut.Annotations = ["1", "tension", "2", "shear"]
+lut.IndexedColors = [0.8, 0.1, 0.1, 0.1, 0.25, 0.8]
+bar = pv.GetScalarBar(lut, view)
+bar.Title = "break mode"
+bar.ComponentTitle = ""
+bar.TitleColor = bar.LabelColor = [0, 0, 0]
+bd.SetScalarBarVisibility(view, True)
+bd.Opacity = 0.6
+
+if title:
+    t = pv.Text(Text=title)
+    td = pv.Show(t, view)
+    td.Color = [0, 0, 0]
+    td.FontSize = 14
+    td.WindowLocation = "Upper Center"
+
+view.CameraPosition = [0.075, -1.0, 0.075]
+view.CameraFocalPoint = [0.075, 0.075, 0.075]
+view.CameraViewUp = [0, 0, 1]
+view.CameraParallelProjection = 1
+pv.ResetCamera(view)
+pv.SaveScreenshot(picture, view, ImageResolution=[900, 900])
+print("picture:", picture)
