@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Summary of scripts/flat_joint_coarse.sh: one CSV row per run, and UCS / sigma_t per material.
+"""Summary of scripts/flat_joint_coarse.sh: one CSV row per run, and UCS / sigma_t per material and resolution.
 
 Usage: python3 scripts/flat_joint_summary.py [runs folder] [out.csv]
 """
@@ -11,12 +11,16 @@ tests = ["uniaxial", "tension", "brazilian_jaws", "brazilian"]
 rows = []
 for f in sorted(glob.glob(os.path.join(runs, "*.json"))):
     name = os.path.basename(f)[:-5]
+    res = "coarse"
+    for level in ("normal", "fine"):  # RES=normal runs of flat_joint_coarse.sh end in _normal
+        if name.endswith("_" + level):
+            name, res = name[: -len(level) - 1], level
     test = next(t for t in tests if name.endswith("_" + t))
-    head = name[: -len(test) - 1]
+    head = name[: -len(test) - 1] + ("" if res == "coarse" else " (" + res + ")")
     j = json.load(open(f))
     strength = j.get("peak_stress_mpa") if test == "uniaxial" else j.get("tensile_strength_mpa")
     rows.append({
-        "run": head, "test": test, "bond_model": j["bond_model"], "particles": j["particles"], "bonds": j["bonds"],
+        "run": head, "test": test, "resolution": res, "bond_model": j["bond_model"], "particles": j["particles"], "bonds": j["bonds"],
         "strength_mpa": round(strength, 4), "young_modulus_gpa": round(j["young_modulus_gpa"], 3) if "young_modulus_gpa" in j else "",
         "poisson_ratio": round(j["poisson_ratio"], 4) if "poisson_ratio" in j else "",
         "broken_tension": j["bonds_broken_tension"], "broken_shear": j["bonds_broken_shear"],

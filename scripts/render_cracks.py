@@ -1,21 +1,42 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 """Renders where the bonds of a lab test broke: a front view (along y, x across, z up, parallel
-projection) of the `breaks` block of a demcal XDMF sidecar, each break a small sphere coloured by its
-mode (tension red, shear blue), over the specimen's particles as faint grey spheres. Shear bands show
-as inclined bands of breaks, axial splitting as vertical ones.
+projection) of the `breaks` block of a demcal XDMF sidecar in a slab through the middle of the
+specimen (SLAB_MM thick, default 30), each break a small sphere coloured by when it broke (`time`,
+default: pale early, dark late) or by its mode (`mode`: tension red, shear blue), over the slab's
+particles as faint grey spheres. Shear bands show as inclined bands of late breaks, axial splitting
+as vertical ones.
 
-Usage: pvbatch scripts/render_cracks.py run.xdmf picture.png ["title"]
+Usage: pvbatch scripts/render_cracks.py run.xdmf picture.png ["title"] [time|mode]
 (needs an X display for pvbatch, e.g. `Xvfb :57 & DISPLAY=:57`; docs/visualisation.md)
 """
+import os
 import sys
 
 import paraview.simple as pv
 
 xdmf, picture = sys.argv[1], sys.argv[2]
 title = sys.argv[3] if len(sys.argv) > 3 else ""
+colour = sys.argv[4] if len(sys.argv) > 4 else "time"
+slab = float(os.environ.get("SLAB_MM", "30")) * 1e-3
 reader = pv.XDMFReader(FileNames=[xdmf])
 reader.UpdatePipeline()
+lo, hi = reader.GetDataInformation().GetBounds()[2:4]
+mid = 0.5 * (lo + hi)
+
+
+def in_slab(source):
+    """The part of `source` with |y - mid| < slab / 2 (two plane clips)."""
+    a = pv.Clip(Input=source, ClipType="Plane")
+    a.ClipType.Origin = [0.0, mid - 0.5 * slab, 0.0]
+    a.ClipType.Normal = [0.0, 1.0, 0.0]
+    a.Invert = 0
+    b = pv.Clip(Input=a, ClipType="Plane")
+    b.ClipType.Origin = [0.0, mid + 0.5 * slab, 0.0]
+    b.ClipType.Normal = [0.0, 1.0, 0.0]
+    b.Invert = 1
+    return b
+
 
 view = pv.CreateView("RenderView")
 view.ViewSize = [900, 900]
@@ -28,33 +49,41 @@ except AttributeError:
 
 parts = pv.ExtractBlock(Input=reader)
 parts.Selectors = ["/Root/particles"]
-pg = pv.Glyph(Input=parts, GlyphType="Sphere")
+pg = pv.Glyph(Input=in_slab(parts), GlyphType="Sphere")
 pg.ScaleArray = ["POINTS", "radius_m"]
 pg.ScaleFactor = 2.0
 pg.GlyphMode = "All Points"
 pd = pv.Show(pg, view)
 pv.ColorBy(pd, None)
 pd.AmbientColor = pd.DiffuseColor = [0.75, 0.75, 0.75]
-pd.Opacity = 0.08
+pd.Opacity = 0.15
 
 breaks = pv.ExtractBlock(Input=reader)
 breaks.Selectors = ["/Root/breaks"]
-bg = pv.Glyph(Input=breaks, GlyphType="Sphere")
+bg = pv.Glyph(Input=in_slab(breaks), GlyphType="Sphere")
 bg.ScaleArray = ["POINTS", "No scale array"]
 bg.ScaleFactor = 0.003  # 3 mm spheres
 bg.GlyphMode = "All Points"
 bd = pv.Show(bg, view)
-pv.ColorBy(bd, ("POINTS", "mode"))
-lut = pv.GetColorTransferFunction("mode")
-lut.InterpretValuesAsCategories = 1
-lut.Annotations = ["1", "tension", "2", "shear"]
-lut.IndexedColors = [0.8, 0.1, 0.1, 0.1, 0.25, 0.8]
-bar = pv.GetScalarBar(lut, view)
-bar.Title = "break mode"
+if colour == "mode":
+    pv.ColorBy(bd, ("POINTS", "mode"))
+    lut = pv.GetColorTransferFunction("mode")
+    lut.InterpretValuesAsCategories = 1
+    lut.Annotations = ["1", "tension", "2", "shear"]
+    lut.IndexedColors = [0.8, 0.1, 0.1, 0.1, 0.25, 0.8]
+    bar = pv.GetScalarBar(lut, view)
+    bar.Title = "break mode"
+else:
+    pv.ColorBy(bd, ("POINTS", "time_s"))
+    lut = pv.GetColorTransferFunction("time_s")
+    lut.ApplyPreset("Inferno (matplotlib)", True)
+    lut.InvertTransferFunction()  # pale early, dark late
+    bar = pv.GetScalarBar(lut, view)
+    bar.Title = "time of the break [s]"
 bar.ComponentTitle = ""
 bar.TitleColor = bar.LabelColor = [0, 0, 0]
 bd.SetScalarBarVisibility(view, True)
-bd.Opacity = 0.6
+bd.Opacity = 0.9
 
 if title:
     t = pv.Text(Text=title)
