@@ -7,6 +7,10 @@ default: pale early, dark late) or by its mode (`mode`: tension red, shear blue)
 particles as faint grey spheres. Shear bands show as inclined bands of late breaks, axial splitting
 as vertical ones.
 
+Environment: SLAB_MM (slab thickness; 0 = the whole specimen), AFTER_S (only the breaks after this
+time, e.g. after the peak: where the damage localises), VIEW=z (look along the z axis: a Brazilian
+disc's face; default y).
+
 Usage: pvbatch scripts/render_cracks.py run.xdmf picture.png ["title"] [time|mode]
 (needs an X display for pvbatch, e.g. `Xvfb :57 & DISPLAY=:57`; docs/visualisation.md)
 """
@@ -19,21 +23,29 @@ xdmf, picture = sys.argv[1], sys.argv[2]
 title = sys.argv[3] if len(sys.argv) > 3 else ""
 colour = sys.argv[4] if len(sys.argv) > 4 else "time"
 slab = float(os.environ.get("SLAB_MM", "30")) * 1e-3
+after = os.environ.get("AFTER_S")
+axis = 2 if os.environ.get("VIEW", "y") == "z" else 1
 reader = pv.XDMFReader(FileNames=[xdmf])
 reader.UpdatePipeline()
-lo, hi = reader.GetDataInformation().GetBounds()[2:4]
+bounds = reader.GetDataInformation().GetBounds()
+lo, hi = bounds[2 * axis], bounds[2 * axis + 1]
 mid = 0.5 * (lo + hi)
+centre = [0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5])]
 
 
 def in_slab(source):
-    """The part of `source` with |y - mid| < slab / 2 (two plane clips)."""
+    """The part of `source` within slab / 2 of the middle along the view axis (two plane clips)."""
+    if slab <= 0.0:
+        return source
+    normal = [0.0, 0.0, 0.0]
+    normal[axis] = 1.0
     a = pv.Clip(Input=source, ClipType="Plane")
-    a.ClipType.Origin = [0.0, mid - 0.5 * slab, 0.0]
-    a.ClipType.Normal = [0.0, 1.0, 0.0]
+    a.ClipType.Origin = [mid - 0.5 * slab if k == axis else 0.0 for k in range(3)]
+    a.ClipType.Normal = normal
     a.Invert = 0
     b = pv.Clip(Input=a, ClipType="Plane")
-    b.ClipType.Origin = [0.0, mid + 0.5 * slab, 0.0]
-    b.ClipType.Normal = [0.0, 1.0, 0.0]
+    b.ClipType.Origin = [mid + 0.5 * slab if k == axis else 0.0 for k in range(3)]
+    b.ClipType.Normal = normal
     b.Invert = 1
     return b
 
@@ -60,7 +72,14 @@ pd.Opacity = 0.15
 
 breaks = pv.ExtractBlock(Input=reader)
 breaks.Selectors = ["/Root/breaks"]
-bg = pv.Glyph(Input=in_slab(breaks), GlyphType="Sphere")
+shown = breaks
+if after:
+    shown = pv.Threshold(Input=breaks, Scalars=["POINTS", "time_s"])
+    try:
+        shown.LowerThreshold, shown.UpperThreshold = float(after), 1e30
+    except AttributeError:
+        shown.ThresholdRange = [float(after), 1e30]
+bg = pv.Glyph(Input=in_slab(shown), GlyphType="Sphere")
 bg.ScaleArray = ["POINTS", "No scale array"]
 bg.ScaleFactor = 0.003  # 3 mm spheres
 bg.GlyphMode = "All Points"
@@ -92,9 +111,13 @@ if title:
     td.FontSize = 14
     td.WindowLocation = "Upper Center"
 
-view.CameraPosition = [0.075, -1.0, 0.075]
-view.CameraFocalPoint = [0.075, 0.075, 0.075]
-view.CameraViewUp = [0, 0, 1]
+view.CameraFocalPoint = centre
+if axis == 2:
+    view.CameraPosition = [centre[0], centre[1], centre[2] + 1.0]
+    view.CameraViewUp = [0, 1, 0]
+else:
+    view.CameraPosition = [centre[0], centre[1] - 1.0, centre[2]]
+    view.CameraViewUp = [0, 0, 1]
 view.CameraParallelProjection = 1
 pv.ResetCamera(view)
 pv.SaveScreenshot(picture, view, ImageResolution=[900, 900])

@@ -121,7 +121,9 @@ TEST(MpiCli, CalibrationIsBitIdenticalToTheLocalExecutorForOneTwoAndThreeRanks) 
     const auto r = run_in(dir, ranks, kTiny + "--executor mpi --h5 " + tag + ".h5 --cache-dir cache_" + tag);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json j = json::parse(r.out);  // exactly one object: workers print nothing
-    if (ranks <= 1) EXPECT_NE(r.err.find("one rank, no worker"), std::string::npos) << r.err;
+    if (ranks <= 1) {
+      EXPECT_NE(r.err.find("one rank, no worker"), std::string::npos) << r.err;
+    }
     EXPECT_EQ(j["pb_strength_mpa"], ref["pb_strength_mpa"]);
     EXPECT_EQ(j["simulated_mpa"], ref["simulated_mpa"]);
     EXPECT_EQ(j["evaluations"], ref["evaluations"]);

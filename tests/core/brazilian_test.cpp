@@ -169,6 +169,14 @@ TEST_F(Brazilian, CurvedJawsStartUnloadedAndCarryMoreThanFlatPlatens) {
   EXPECT_LT(jaws.curve.front().force_n, 0.01 * jaws.peak_force_n) << "a jaw pierced a particle at the start";
   EXPECT_GT(jaws.tensile_strength_pa, flat.tensile_strength_pa);
   EXPECT_LT(jaws.platen_imbalance_at_peak, 0.05);
+  // Breaks lie inside the disc: |x - centre| / R within [0, 1] plus a particle radius; the peak's median
+  // (breaks up to the peak only) is NaN only when none broke by then.
+  EXPECT_GE(jaws.break_distance_along_load, 0.0);
+  EXPECT_LE(jaws.break_distance_along_load, 1.1);
+  if (!std::isnan(jaws.break_distance_at_peak)) {
+    EXPECT_GE(jaws.break_distance_at_peak, 0.0);
+    EXPECT_LE(jaws.break_distance_at_peak, 1.1);
+  }
   EXPECT_DOUBLE_EQ(jaws.tensile_strength_pa, 2.0 * jaws.peak_force_n / (dem::units::kPi * jaws.diameter_m * jaws.thickness_m));
 }
 

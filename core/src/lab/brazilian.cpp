@@ -2,9 +2,9 @@
 #include "dem/lab/brazilian.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "dem/error.hpp"
 #include "dem/lab/loading.hpp"
@@ -178,12 +178,19 @@ BrazilianResult run_brazilian(const Packing& packing, double bulk_density, const
   const LoadingState st = run_loading(s, "brazilian", opt, probe, res);
   res.peak_force_n = st.peak;
   res.tensile_strength_pa = probe.to_stress() * st.peak;
-  if (!res.breaks.empty()) {
+  // Median |x - centre| / R of the breaks, all of them and those up to the peak's curve sample.
+  const double peak_time = st.peak_sampled && st.peak_sample < res.curve.size() ? res.curve[st.peak_sample].time_s
+                                                                                : std::numeric_limits<double>::infinity();
+  auto median_distance = [&](double until_s) {
     std::vector<double> d;
-    for (const auto& ev : res.breaks) d.push_back(std::fabs(ev.position_m.x - centre.x) / radius);
+    for (const auto& ev : res.breaks)
+      if (ev.time_s <= until_s) d.push_back(std::fabs(ev.position_m.x - centre.x) / radius);
+    if (d.empty()) return std::numeric_limits<double>::quiet_NaN();
     std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-    res.break_distance_along_load = d[d.size() / 2];
-  }
+    return d[d.size() / 2];
+  };
+  if (!res.breaks.empty()) res.break_distance_along_load = median_distance(std::numeric_limits<double>::infinity());
+  res.break_distance_at_peak = median_distance(peak_time);
   if (res.ok && !res.peak_found)
     res.message = "no post-peak drop below " + std::to_string(opt.stop_fraction) + " x peak force before the closure limit " +
                   std::to_string(opt.max_strain) + " x D";

@@ -44,6 +44,10 @@ struct BrazilianResult : LoadingSummary {
   /// Median distance of the broken bonds from the disc axis along the load, / R: near 0 for a split
   /// from the centre, near 1 for crushing at the platens.
   double break_distance_along_load = 0.0;
+  /// The same median over the bonds broken up to the peak (where the disc starts to fail: a crack that
+  /// opens at the centre and then runs to both jaws gives a small value here and about 0.5 above, the
+  /// median of a uniform spread along the diameter); NaN when none broke by then.
+  double break_distance_at_peak = 0.0;
   double diameter_m = 0.0, thickness_m = 0.0;
   double particle_density_kg_m3 = 0.0;
   std::vector<LoadPoint> curve;    ///< stress_pa = 2F / (pi D t)
