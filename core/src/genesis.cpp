@@ -34,6 +34,12 @@ constexpr std::uint64_t kCheckEvery = 250;
 // 100 steps ("runaway kinetic energy"). The first 200 tries are as before (a packing that never
 // needed more is unchanged), then the search goes on in the same random stream.
 constexpr int kPlacementTries = 1000000;
+// Genesis of fewer particles than this runs on one thread whatever GenesisOptions::threads says: its
+// steps are short and separated by serial radius updates and neighbour rebuilds, so a second thread's
+// barriers cost more than its share of the work (coarse Gravel A, 1,986 particles: 4.74-4.77 s on one
+// thread, 6.02-6.18 s on two, three pairs; normal, 20,078: 33.0 s and 32.0 s; quiet 2-core VM,
+// 2026-12-17). The packing is the same for any thread count, so this changes no result.
+constexpr std::size_t kGenesisThreadedFrom = 10000;
 
 struct Vessel {
   std::vector<std::size_t> wall_ids;
@@ -558,7 +564,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
                      " mm) is too big for the specimen; use a finer resolution");
 
   System s;
-  s.threads = opt.threads;
+  s.threads = count < kGenesisThreadedFrom ? 1 : opt.threads;
   s.material.contact = opt.contact;
   s.material.contact.friction = 0.0;  // frictionless packing (Potyondy & Cundall 2004)
   s.material.wall.modulus_pa = opt.contact.effective_modulus_pa;
