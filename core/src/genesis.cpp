@@ -22,11 +22,21 @@ namespace dem {
 namespace {
 
 constexpr double kGenesisDensity = 2650.0;  // kg/m3; the packing geometry does not depend on it
-constexpr int kGrowSteps = 4000;            // radius expansion (Potyondy & Cundall 2004, step 1)
+// Time stepping of genesis. Until issue 13 it ran at 0.35 of the critical step at placement (a
+// growing particle can touch more neighbours and walls than it will at rest), the radius expansion
+// (Potyondy & Cundall 2004, step 1) in 4,000 steps, the stress servo checked every 250 steps and a
+// background damping of 0.002 per step. The same schedule in physical time at 2.2 times the step:
+// safety 0.77 (leapfrog is stable to about 1.4 with coordination 10 assumed), 1,818 expansion steps,
+// a check every 114 steps and the same damping per unit time. Coarse Gravel A, 10 seeds: 16,350 +- 170
+// steps -> 7,520 +- 130; porosity, coordination, isotropic stress and UCS within the seed-to-seed
+// scatter (docs/performance.md, scripts/genesis_quality.py).
+constexpr double kStepSafety = 0.77;
+constexpr int kGrowSteps = 1818;
+constexpr std::uint64_t kCheckEvery = 114;
+const double kBackgroundDampingPerStep = 1.0 - std::pow(1.0 - 0.002, 2.2);
 // After GenesisOptions::max_relax_steps, a packing not yet at the stress and at rest gets this many
 // more with the secant servo (issue 14: the fine level, ~100,000 particles).
 constexpr std::uint64_t kExtensionSteps = 40000;
-constexpr std::uint64_t kCheckEvery = 250;
 // Placement tries per particle. A large particle placed late among thousands of small ones finds a
 // free spot in only a few tries in a thousand (a 50 mm cube of 10,000 Gravel A particles: about
 // 3 per 1000), so the former limit of 200 left about one large particle in two overlapping its
@@ -498,10 +508,11 @@ std::vector<std::string> SpecimenGeometry::validate() const {
 }
 
 // v4: placement keeps trying past 200 tries (packings that needed more differ from v3 ones).
+// v5: genesis at 2.2 times the time step (issue 13): every packing differs.
 std::string packing_key(const std::vector<SieveFraction>& fractions, const GenesisOptions& o) {
   std::ostringstream s;
   s.precision(17);
-  s << "v4|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
+  s << "v5|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
     << to_string(o.resolution) << '|' << o.target_particles.value_or(-1.0) << '|' << o.cutoff_m.value_or(-1.0) << '|'
     << o.max_size_ratio << '|' << o.target_porosity << '|' << o.isotropic_stress_pa << '|' << o.isotropic_tolerance
     << '|' << o.equilibrium_ratio << '|' << o.min_coordination << '|' << o.bond_gap_ratio << '|'
@@ -640,8 +651,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
     s.particles.inv_mass_per_kg[i] = 1.0 / m;
     s.particles.inv_inertia_per_kgm2[i] = 1.0 / (0.4 * m * radius[i] * radius[i]);
   }
-  // Safety 0.35: while growing, a particle can touch more neighbours and walls than it will at rest.
-  s.dt_s = s.critical_time_step(0.35, 10);
+  s.dt_s = s.critical_time_step(kStepSafety, 10);
   double rmin = *std::min_element(radius.begin(), radius.end());
   s.skin_m = 0.3 * rmin;
 
@@ -663,7 +673,7 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   // nominal size. Each adjustment is followed by relaxation; the multiplier step is bounded.
   std::uint64_t relax = 0;
   bool converged = false, extended = false;
-  s.background_damping_per_step = 0.002;
+  s.background_damping_per_step = kBackgroundDampingPerStep;
   double multiplier = 1.0;
   const double modulus = opt.contact.effective_modulus_pa;
   const std::uint64_t max_relax = opt.max_relax_steps, last_relax = max_relax + kExtensionSteps;

@@ -29,6 +29,10 @@ constexpr double kBeamParticles = 450;
 // The small beam's first flexural period is ~3x shorter than the 100 x 100 x 400 mm beam's, so a
 // faster rate than the default 0.02 /s keeps a comparable number of periods to the peak.
 constexpr double kFibreRate = 0.15;
+// Measurement spheres up the midspan: three of radius 5 mm, so each holds about two particles (the
+// beam's mean diameter is about 6.5 mm); five of 3 mm held at most one centre each and read zero once
+// that particle's bonds had broken (seen on the packing of genesis v5, issue 13).
+constexpr int kSpheres = 3;
 constexpr double kSigma = 4e6;  // bond tensile strength of the base case, Pa (c = 0.85 sigma)
 
 class Bending : public ::testing::Test {
@@ -70,7 +74,7 @@ class Bending : public ::testing::Test {
 
   static dem::lab::BendingResult bend(const dem::MaterialParams& m, bool keep_state = false, int threads = 1) {
     dem::lab::BendingOptions b;
-    b.measure_spheres = 5;  // reads only: the run is the same with or without them
+    b.measure_spheres = kSpheres;  // reads only: the run is the same with or without them
     b.layout = dem::lab::BendingLayout::ThreePoint;
     b.fibre_strain_rate_per_s = kFibreRate;
     b.threads = threads;
@@ -149,10 +153,10 @@ void flexural_strength_failure_location_and_balance(const dem::lab::BendingResul
 // small stress near mid-height, and the moment they carry, b * sum(sigma_xx z dz) about mid-height,
 // close to the statics' M = F L / 4 of the 3-point beam.
 void midspan_spheres_show_the_bending_profile(const dem::lab::BendingResult& r) {
-  ASSERT_EQ(r.profile.stress.size(), 5u);
+  ASSERT_EQ(r.profile.stress.size(), static_cast<std::size_t>(kSpheres));
   const auto& st = r.profile.stress;
-  const double bottom = st.front().stress_pa(0, 0), top = st.back().stress_pa(0, 0), middle = st[2].stress_pa(0, 0);
-  const double zc = r.profile.spheres[2].centre_m.z, dz = r.height_m / 5.0;
+  const double bottom = st.front().stress_pa(0, 0), top = st.back().stress_pa(0, 0), middle = st[kSpheres / 2].stress_pa(0, 0);
+  const double zc = r.profile.spheres[kSpheres / 2].centre_m.z, dz = r.height_m / kSpheres;
   double moment = 0.0;
   for (std::size_t k = 0; k < st.size(); ++k) moment -= r.width_m * st[k].stress_pa(0, 0) * (r.profile.spheres[k].centre_m.z - zc) * dz;
   const double statics = r.profile.load_n * r.span_m / 4.0;

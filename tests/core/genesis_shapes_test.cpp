@@ -109,8 +109,11 @@ TEST(GenesisShapes, PrismReachesPorosityAndStressInsideItsThreeSides) {
 TEST(GenesisShapes, HollowBlockReachesPorosityWithNoParticleInAVoid) {
   const dem::GenesisOptions o = block_options();
   const dem::Packing p = dem::generate_packing(light_n().fractions, o);
+  // The void mantles add wall surface, and porosity rises next to a wall: 500 particles, seeds 1-4,
+  // 0.443-0.458 with the genesis before issue 13 and 0.451-0.462 after (demcal simulate --shape hollow-block).
+  constexpr double kMaxBlockPorosity = 0.47;
   EXPECT_GT(p.porosity, kMinPorosity);
-  EXPECT_LT(p.porosity, kMaxPorosity);
+  EXPECT_LT(p.porosity, kMaxBlockPorosity);
   EXPECT_NEAR(p.isotropic_stress_pa, o.isotropic_stress_pa, o.isotropic_tolerance * o.isotropic_stress_pa);
   EXPECT_NEAR(p.vessel_volume_m3, o.geometry.volume_m3(), 1e-12);  // net: the voids are not specimen
   std::size_t near_void = 0;
