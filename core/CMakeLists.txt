@@ -35,6 +35,7 @@ add_library(demcal_core
   src/neighbor_list.cpp
   src/system.cpp
   src/parallel_bond_batch.cpp
+  src/contact_batch.cpp
   src/system_views.cpp
   src/grading.cpp
   src/genesis.cpp
@@ -53,5 +54,5 @@ target_sources(demcal_core PRIVATE ${DEMCAL_LAB_SOURCES})
 add_library(dem::core ALIAS demcal_core)
 target_include_directories(demcal_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus demcal_warnings)
-# The batch kernel's 4-wide vectors stay inside its file: GCC's note on their ABI does not apply.
-set_source_files_properties(src/parallel_bond_batch.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+# The batch kernels' 4-wide vectors stay inside their files: GCC's note on their ABI does not apply.
+set_source_files_properties(src/parallel_bond_batch.cpp src/contact_batch.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)

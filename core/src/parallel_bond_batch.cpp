@@ -1,53 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "parallel_bond_batch.hpp"
 
+#include "simd4.hpp"
+
 #include <cmath>
 
 
 namespace dem::detail {
-namespace {
-
-// GCC vector extensions: four doubles, and the lane masks comparisons return (all ones = true).
-// On a machine without AVX each operation is two SSE2 instructions; IEEE results are the same.
-using V = double __attribute__((vector_size(32)));
-using M = long long __attribute__((vector_size(32)));
-
-struct W3 {
-  V x, y, z;
-};
-
-inline V all(double s) { return V{s, s, s, s}; }
-inline W3 add(const W3& a, const W3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline W3 sub(const W3& a, const W3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline W3 mul(const W3& a, V s) { return {a.x * s, a.y * s, a.z * s}; }
-inline V dot(const W3& a, const W3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline W3 cross(const W3& a, const W3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline W3 select(M m, const W3& a, const W3& b) { return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z}; }
-inline V fabs4(V v) { return reinterpret_cast<V>(reinterpret_cast<M>(v) & M{~(1LL << 63), ~(1LL << 63), ~(1LL << 63), ~(1LL << 63)}); }
-inline bool any(M m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
-
-using Idx = std::uint32_t[4];
-
-inline V gather(const double* a, const Idx& i) { return V{a[i[0]], a[i[1]], a[i[2]], a[i[3]]}; }
-inline W3 gather(const Vec3* a, const Idx& i) {
-  return {V{a[i[0]].x, a[i[1]].x, a[i[2]].x, a[i[3]].x}, V{a[i[0]].y, a[i[1]].y, a[i[2]].y, a[i[3]].y},
-          V{a[i[0]].z, a[i[1]].z, a[i[2]].z, a[i[3]].z}};
-}
-inline void scatter(Vec3* a, const Idx& i, const W3& v) {
-  for (int l = 0; l < 4; ++l) a[i[l]] = {v.x[l], v.y[l], v.z[l]};
-}
-inline Vec3 lane(const W3& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
-
-
-// contact::rotate_into_plane on four lanes (rigid spin about n, then projection onto the plane).
-inline void rotate_into_plane(W3& v, const W3& n, V spin_dt) {
-  v = add(v, mul(cross(n, v), spin_dt));
-  v = sub(v, mul(n, dot(v, n)));
-}
-
-}  // namespace
+using namespace simd4;
 
 // A clone for AVX2 machines (4 lanes per instruction, no FMA: the same roundings) beside the
 // baseline one, chosen when the library loads; builds stay -march independent.

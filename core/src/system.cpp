@@ -15,6 +15,7 @@
 #include "dem/error.hpp"
 #include "dem/random.hpp"
 #include "dem/units.hpp"
+#include "contact_batch.hpp"
 #include "parallel_bond_batch.hpp"
 
 namespace dem {
@@ -274,9 +275,9 @@ void System::compute_interactions_with(Model& model) {
     out_torque_j_[k] = cross(g.normal * g.lever_j_m, f) - mom;
   };
   if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
-    // The pairs without an engaged bond one by one, the engaged parallel bonds four at a time
-    // (parallel_bond_batch.cpp: the same operations per pair, so the same bits); each pair writes
-    // only its own slots, so the split changes no result.
+    // The pairs without an engaged bond (contact_batch.cpp) and the engaged parallel bonds
+    // (parallel_bond_batch.cpp) four at a time: the same operations per pair as pair_step, so the
+    // same bits; each pair writes only its own slots, so the split changes no result.
     const detail::BondBatchContext ctx{p.position_m.data(), p.velocity_mps.data(), p.angular_velocity_radps.data(),
                                        p.radius_m.data(), pair_.data(), bond_of_.data(), shear_force_.data(),
                                        out_force_.data(), out_torque_i_.data(), out_torque_j_.data(), dt, time_s, cp};
@@ -284,11 +285,14 @@ void System::compute_interactions_with(Model& model) {
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
     {
       std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static) nowait
-      for (std::size_t e = 0; e < nloose; ++e) pair_step(loose_pairs_[e], my_broken);
-      // Static blocks of whole groups of four, the remainder to the last thread.
+      // Static blocks of whole groups of four per thread, the remainder to the last thread.
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t loose_groups = nloose / 4;
+      const std::size_t loose_begin = 4 * (loose_groups * t / nt);
+      const std::size_t loose_end = t + 1 == nt ? nloose : 4 * (loose_groups * (t + 1) / nt);
+      detail::step_loose_pairs(ctx, loose_pairs_.data() + loose_begin, loose_end - loose_begin,
+                               [&](std::uint32_t k) { pair_step(k, my_broken); });
       const std::size_t groups = nbonded / 4;
       const std::size_t begin = 4 * (groups * t / nt);
       const std::size_t end = t + 1 == nt ? nbonded : 4 * (groups * (t + 1) / nt);
