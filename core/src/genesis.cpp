@@ -719,9 +719,13 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
     double step = (opt.isotropic_stress_pa - sigma) / gain;
     if (sigma < 0.05 * opt.isotropic_stress_pa) step = 2e-5;
     step = std::clamp(step, -1e-3, 2e-5);
+    const double before = multiplier;
     multiplier *= 1.0 + step;
     for (std::size_t i = 0; i < count; ++i) s.particles.radius_m[i] = radius[i] * multiplier;
-    s.invalidate_neighbors();
+    // A shrink only opens gaps, so the neighbour list stays valid; a growth counts against the skin
+    // like a displacement (with a margin for the rounding of radius * multiplier). Rebuilding after
+    // every adjustment (as before issue 13) cost a sixth of a normal-resolution genesis.
+    if (multiplier > before) s.note_radius_growth(rmax * (multiplier - before) * (1.0 + 1e-9) + 1e-15);
   }
   const double final_sigma = mean_wall_stress(s), final_ubf = s.unbalanced_force_ratio();
   const bool in_band = std::fabs(final_sigma - opt.isotropic_stress_pa) <= opt.isotropic_tolerance * opt.isotropic_stress_pa;
