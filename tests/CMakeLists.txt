@@ -74,7 +74,7 @@ set_tests_properties(generated_docs_fresh PROPERTIES LABELS fast)
 
 if(DEMCAL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_executable(bench_step bench/step_bench.cpp)
+  add_executable(bench_step bench/step_bench.cpp bench/neighbor_bench.cpp)
   target_link_libraries(bench_step PRIVATE dem::core benchmark::benchmark demcal_warnings)
 endif()
 

@@ -653,7 +653,11 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
   }
   s.dt_s = s.critical_time_step(kStepSafety, 10);
   double rmin = *std::min_element(radius.begin(), radius.end());
-  s.skin_m = 0.3 * rmin;
+  // Neighbour-list skin: settling particles move fast, and at 0.3 rmin the normal packing rebuilt its
+  // list every 7 steps (248 rebuilds); 0.6 rmin halves the rebuilds for a longer list: normal genesis
+  // 10.3 / 15.4 s against 11.0 / 17.6 s (two pairs, 2 threads, shared VM). The list is a superset of
+  // the touching pairs at any skin, so the packing is the same.
+  s.skin_m = 0.6 * rmin;
 
   // 1. Radius expansion from half size (masses are those of the final size throughout). The growth
   // of the largest radius counts against the neighbour-list skin like a displacement.

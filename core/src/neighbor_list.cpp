@@ -62,6 +62,13 @@ std::vector<Pair> find_pairs(const std::vector<Vec3>& x, const std::vector<doubl
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
+  // Positions and radii in cell order: the candidate scan below reads them in sequence.
+  std::vector<Vec3> xs(n);
+  std::vector<double> rs(n);
+  for (std::size_t m = 0; m < n; ++m) {
+    xs[m] = x[members[m]];
+    rs[m] = r[members[m]];
+  }
   // Each thread takes one contiguous block of i and appends, for i in order, every j > i within the
   // cutoff from the 27 surrounding cells, sorted by j, into one buffer of its own. The blocks are
   // concatenated in order, so the list is sorted by (i, j) whatever the thread count.
@@ -89,8 +96,8 @@ std::vector<Pair> find_pairs(const std::vector<Vec3>& x, const std::vector<doubl
           for (std::uint32_t m = start[c0]; m < start[c1 + 1]; ++m) {
             const std::uint32_t j = members[m];
             if (j <= i) continue;
-            const double cut = ri + r[j] + skin;  // the same sum as before, bit for bit
-            if (norm2(x[j] - xi) < cut * cut) list.push_back({static_cast<std::uint32_t>(i), j});
+            const double cut = ri + rs[m] + skin;  // the same sum as before, bit for bit
+            if (norm2(xs[m] - xi) < cut * cut) list.push_back({static_cast<std::uint32_t>(i), j});
           }
         }
       std::sort(list.begin() + static_cast<std::ptrdiff_t>(first), list.end());

@@ -224,7 +224,19 @@ void System::rebuild_neighbors() {
     wall_radius_at_rebuild_[w] = walls[w].radius_m;
   }
   max_disp_since_rebuild_m_ = 0.0;
+  radius_growth_since_rebuild_m_ = 0.0;
+  position_at_rebuild_ = p.position_m;
   neighbors_valid_ = true;
+}
+
+double System::max_displacement_since_rebuild() const {
+  const auto& x = particles.position_m;
+  const std::size_t n = x.size();
+  double d2 = 0.0;
+  const int nthreads = threads_used();
+#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : d2) if (nthreads > 1)
+  for (std::size_t i = 0; i < n; ++i) d2 = std::max(d2, norm2(x[i] - position_at_rebuild_[i]));
+  return std::sqrt(d2);
 }
 
 void System::compute_interactions() {
@@ -452,7 +464,15 @@ bool System::step() {
       wall_disp = std::max(wall_disp, norm(walls[w].point_m - wall_point_at_rebuild_[w]) +
                                           std::fabs(walls[w].radius_m - wall_radius_at_rebuild_[w]));
     const double pd = max_disp_since_rebuild_m_;
-    if (2.0 * pd > skin_m || pd + wall_disp > skin_m) rebuild_neighbors();
+    if (2.0 * pd > skin_m || pd + wall_disp > skin_m) {
+      // The sum of per-step maxima overstates the motion when different particles are fast at
+      // different times (a settling packing): measure it before paying for a rebuild, and rebuild
+      // once half the skin is used, so that the bound needs half a skin more before the next check.
+      // The list stays a superset of the interacting pairs either way, so no result changes.
+      const double moved = max_displacement_since_rebuild() + radius_growth_since_rebuild_m_;
+      if (4.0 * moved > skin_m || 2.0 * (moved + wall_disp) > skin_m || !(moved == moved)) rebuild_neighbors();
+      else max_disp_since_rebuild_m_ = moved;
+    }
   }
   compute_interactions();
   compute_walls();

@@ -74,7 +74,10 @@ class System {
   /// Forces the broad phase to be redone at the next step (after particles or walls were edited).
   void invalidate_neighbors() { neighbors_valid_ = false; }
   /// Radii grew by at most dr since the last step: counted like a displacement against the skin.
-  void note_radius_growth(double dr_m) { max_disp_since_rebuild_m_ += dr_m; }
+  void note_radius_growth(double dr_m) {
+    max_disp_since_rebuild_m_ += dr_m;
+    radius_growth_since_rebuild_m_ += dr_m;
+  }
   /// Total force and torque on each particle from the last step (for tests).
   [[nodiscard]] const std::vector<Vec3>& last_force() const { return force_; }
   [[nodiscard]] const std::vector<Vec3>& last_torque() const { return torque_; }
@@ -98,6 +101,7 @@ class System {
 
  private:
   void rebuild_neighbors();
+  [[nodiscard]] double max_displacement_since_rebuild() const;  // largest |x - x at the rebuild|
   void compute_interactions();
   template <class Model>
   void compute_interactions_with(Model& model);
@@ -122,7 +126,12 @@ class System {
   std::vector<Vec3> wall_point_at_rebuild_;
   std::vector<double> wall_radius_at_rebuild_;
   std::vector<std::vector<BreakEvent>> broken_scratch_;  // per-thread break events of one step
+  // Bound on the largest displacement since the rebuild (the sum of the per-step maxima, plus any
+  // radius growth); when it reaches the skin, the displacements themselves are checked against the
+  // positions at the rebuild before the list is rebuilt (issue 13).
   double max_disp_since_rebuild_m_ = 0.0;
+  double radius_growth_since_rebuild_m_ = 0.0;
+  std::vector<Vec3> position_at_rebuild_;
   bool neighbors_valid_ = false;
   double min_radius_ = 0.0;
   Health health_;
