@@ -39,32 +39,17 @@ void step_four_loose_pairs(const BondBatchContext& c, const std::uint32_t* k4) {
   const V dt = all(c.dt_s);
 
   // contact::pair_geometry
-  const V dist{std::sqrt(d2[0]), std::sqrt(d2[1]), std::sqrt(d2[2]), std::sqrt(d2[3])};
-  const W3 n = mul(d, all(1.0) / dist);
-  const V gap = dist - ri - rj;
-  const V li = ri + all(0.5) * gap, lj = rj + all(0.5) * gap;
-  const W3 vc = sub(sub(vj, vi), cross(add(mul(wj, lj), mul(wi, li)), n));
-  const W3 vt = sub(vc, mul(n, dot(vc, n)));
-  const V spin_dt = (all(0.5) * dot(add(wi, wj), n)) * dt;
+  const Geometry g = pair_geometry(d, d2, ri, rj, vi, vj, wi, wj, dt);
+  const V gap = g.gap, li = g.li, lj = g.lj, spin_dt = g.spin_dt;
+  const W3 n = g.n, vt = g.vt;
 
   // contact::linear_normal_stiffness and contact::linear_contact_force
   const M overlap = near & (gap < all(0.0));
   const V rmin = ri < rj ? ri : rj;
   const V kn = all(c.contact.effective_modulus_pa * units::kPi) * rmin * rmin / (ri + rj);
-  const V ks = kn / all(c.contact.stiffness_ratio);
-  const V fn = -kn * gap;
   W3 sh = gather(c.shear_force_n, kk);
-  rotate_into_plane(sh, n, spin_dt);
-  sh = add(sh, mul(vt, ks * dt));
-  const V fs2 = dot(sh, sh), limit = all(c.contact.friction) * fn;
-  const M slip = overlap & (fs2 > limit * limit);
-  if (any(slip)) {
-    V scale{};
-    for (int l = 0; l < 4; ++l) scale[l] = slip[l] ? limit[l] / std::sqrt(fs2[l]) : 1.0;
-    sh = select(slip, mul(sh, scale), sh);
-  }
-  const W3 f = select(overlap, add(zero, sub(sh, mul(n, fn))), zero);
-  scatter(c.shear_force_n, kk, select(overlap, sh, zero));
+  const W3 f = linear_contact(overlap, kn, gap, n, vt, spin_dt, dt, c.contact.stiffness_ratio, c.contact.friction, sh);
+  scatter(c.shear_force_n, kk, sh);
   scatter(c.out_force_n, kk, f);
   scatter(c.out_torque_i_nm, kk, select(near, add(cross(mul(n, li), f), zero), zero));
   scatter(c.out_torque_j_nm, kk, select(near, sub(cross(mul(n, lj), f), zero), zero));

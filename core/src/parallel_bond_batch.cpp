@@ -33,7 +33,8 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
   const V dt = all(c.dt_s);
   const W3 zero{};
 
-  // contact::pair_geometry
+  // contact::pair_geometry (simd4::pair_geometry's operations written out: through that helper this
+  // kernel measured about 4 % slower, BM_DamagedSpecimenStep 242 vs 233 us per step, 10 repetitions)
   const W3 d = sub(xj, xi);
   const V d2 = dot(d, d);
   const V dist{std::sqrt(d2[0]), std::sqrt(d2[1]), std::sqrt(d2[2]), std::sqrt(d2[3])};
@@ -49,20 +50,9 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
   const auto& k_of = model.constants;
   const M overlap = gap < all(0.0);
   const V kn{k_of[bb[0]].contact_kn, k_of[bb[1]].contact_kn, k_of[bb[2]].contact_kn, k_of[bb[3]].contact_kn};
-  const V ks = kn / all(c.contact.stiffness_ratio);
-  const V fn = -kn * gap;
   W3 sh = gather(c.shear_force_n, kk);
-  rotate_into_plane(sh, n, spin_dt);
-  sh = add(sh, mul(vt, ks * dt));
-  const V fs2 = dot(sh, sh), limit = all(c.contact.friction) * fn;
-  const M slip = overlap & (fs2 > limit * limit);
-  if (any(slip)) {
-    V scale{};
-    for (int l = 0; l < 4; ++l) scale[l] = slip[l] ? limit[l] / std::sqrt(fs2[l]) : 1.0;
-    sh = select(slip, mul(sh, scale), sh);
-  }
-  W3 f = select(overlap, add(zero, sub(sh, mul(n, fn))), zero);
-  scatter(c.shear_force_n, kk, select(overlap, sh, zero));
+  W3 f = linear_contact(overlap, kn, gap, n, vt, spin_dt, dt, c.contact.stiffness_ratio, c.contact.friction, sh);
+  scatter(c.shear_force_n, kk, sh);
 
   // bond::update_bond
   auto field = [&](double bond::BondConstants::*m) {

@@ -3,6 +3,7 @@
 /// Four-lane helpers of the batch kernels (parallel_bond_batch.cpp, contact_batch.cpp): GCC vector
 /// extensions, each operation the scalar Vec3 code's in its order (no contraction, no reassociation),
 /// so a lane's result is bit-identical to the scalar one. Private to core/src.
+#include <cmath>
 #include <cstdint>
 
 #include "dem/vec3.hpp"
@@ -46,6 +47,46 @@ inline Vec3 lane(const W3& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
 inline void rotate_into_plane(W3& v, const W3& n, V spin_dt) {
   v = add(v, mul(cross(n, v), spin_dt));
   v = sub(v, mul(n, dot(v, n)));
+}
+
+// contact::pair_geometry on four lanes, from d = x_j - x_i and d2 = d . d.
+struct Geometry {
+  V dist, gap, li, lj, spin_dt;
+  W3 n, vt;
+};
+[[gnu::always_inline]] inline Geometry pair_geometry(const W3& d, V d2, V ri, V rj, const W3& vi, const W3& vj, const W3& wi, const W3& wj,
+                              V dt) {
+  Geometry g;
+  g.dist = V{std::sqrt(d2[0]), std::sqrt(d2[1]), std::sqrt(d2[2]), std::sqrt(d2[3])};
+  g.n = mul(d, all(1.0) / g.dist);
+  g.gap = g.dist - ri - rj;
+  g.li = ri + all(0.5) * g.gap;
+  g.lj = rj + all(0.5) * g.gap;
+  const W3 vc = sub(sub(vj, vi), cross(add(mul(wj, g.lj), mul(wi, g.li)), g.n));
+  g.vt = sub(vc, mul(g.n, dot(vc, g.n)));
+  g.spin_dt = (all(0.5) * dot(add(wi, wj), g.n)) * dt;
+  return g;
+}
+
+// contact::linear_contact_force on four lanes: the shear history sh is rotated, incremented and
+// capped in place (and zeroed where the lane does not overlap); returns the force on i (zero there).
+[[gnu::always_inline]] inline W3 linear_contact(M overlap, V kn, V gap, const W3& n, const W3& vt, V spin_dt, V dt, double stiffness_ratio,
+                         double friction, W3& sh) {
+  const W3 zero{};
+  const V ks = kn / all(stiffness_ratio);
+  const V fn = -kn * gap;
+  rotate_into_plane(sh, n, spin_dt);
+  sh = add(sh, mul(vt, ks * dt));
+  const V fs2 = dot(sh, sh), limit = all(friction) * fn;
+  const M slip = overlap & (fs2 > limit * limit);
+  if (any(slip)) {
+    V scale{};
+    for (int l = 0; l < 4; ++l) scale[l] = slip[l] ? limit[l] / std::sqrt(fs2[l]) : 1.0;
+    sh = select(slip, mul(sh, scale), sh);
+  }
+  const W3 f = select(overlap, add(zero, sub(sh, mul(n, fn))), zero);
+  sh = select(overlap, sh, zero);
+  return f;
 }
 
 }  // namespace dem::detail::simd4
