@@ -28,7 +28,7 @@ constexpr double kGenesisDensity = 2650.0;  // kg/m3; the packing geometry does 
 // background damping of 0.002 per step. The same schedule in physical time at 2.2 times the step:
 // safety 0.77 (leapfrog is stable to about 1.4 with coordination 10 assumed), 1,818 expansion steps,
 // a check every 114 steps and the same damping per unit time. Coarse Gravel A, 10 seeds: 16,350 +- 170
-// steps -> 7,520 +- 130; porosity, coordination, isotropic stress and UCS within the seed-to-seed
+// steps -> 7,507 +- 150; porosity, coordination, isotropic stress and UCS within the seed-to-seed
 // scatter (docs/performance.md, scripts/genesis_quality.py).
 constexpr double kStepSafety = 0.77;
 constexpr int kGrowSteps = 1818;

@@ -33,8 +33,9 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
   const V dt = all(c.dt_s);
   const W3 zero{};
 
-  // contact::pair_geometry (simd4::pair_geometry's operations written out: through that helper this
-  // kernel measured about 4 % slower, BM_DamagedSpecimenStep 242 vs 233 us per step, 10 repetitions)
+  // contact::pair_geometry (simd4::pair_geometry's operations written out: with that helper and
+  // simd4::linear_contact this kernel measured about 4 % slower, BM_DamagedSpecimenStep 242 vs 233 us
+  // per step over 10 repetitions; with simd4::linear_contact alone it was level)
   const W3 d = sub(xj, xi);
   const V d2 = dot(d, d);
   const V dist{std::sqrt(d2[0]), std::sqrt(d2[1]), std::sqrt(d2[2]), std::sqrt(d2[3])};

@@ -467,10 +467,11 @@ bool System::step() {
     if (2.0 * pd > skin_m || pd + wall_disp > skin_m) {
       // The sum of per-step maxima overstates the motion when different particles are fast at
       // different times (a settling packing): measure it before paying for a rebuild, and rebuild
-      // once half the skin is used, so that the bound needs half a skin more before the next check.
+      // once half of each allowance is used (a quarter of the skin between particles, half of it to
+      // a wall), so that the bound must grow by that much again before the next measurement.
       // The list stays a superset of the interacting pairs either way, so no result changes.
       const double moved = max_displacement_since_rebuild() + radius_growth_since_rebuild_m_;
-      if (4.0 * moved > skin_m || 2.0 * (moved + wall_disp) > skin_m || !(moved == moved)) rebuild_neighbors();
+      if (4.0 * moved > skin_m || 2.0 * (moved + wall_disp) > skin_m || std::isnan(moved)) rebuild_neighbors();
       else max_disp_since_rebuild_m_ = moved;
     }
   }

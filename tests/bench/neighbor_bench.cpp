@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The neighbour search (find_pairs) on a polydisperse cloud like a normal-resolution packing:
 // 20,000 spheres, radii uniform in [1, 4] mm, centres uniform in a cube sized for a solid fraction
-// of 0.6, skin 0.3 of the smallest radius (genesis). Genesis rebuilds the list every ~100 steps of
-// its radius expansion, so this is a share of every run (issue 13).
+// of 0.6, skin 0.3 of the smallest radius. Genesis rebuilt its list every 7-16 steps at normal
+// resolution (248 rebuilds of 4,212 steps at a 0.3 rmin skin, 126 at its 0.6 rmin), so this is a
+// share of every run (issue 13).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 
 #include "dem/neighbor_list.hpp"
 #include "dem/random.hpp"
+#include "dem/units.hpp"
 
 namespace {
 
@@ -26,7 +28,7 @@ const Cloud& cloud() {
     double volume = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       out.r.push_back(rng.uniform(1e-3, 4e-3));
-      volume += 4.0 / 3.0 * 3.14159265358979 * std::pow(out.r.back(), 3);
+      volume += 4.0 / 3.0 * dem::units::kPi * std::pow(out.r.back(), 3);
     }
     const double side = std::cbrt(volume / 0.6);
     for (std::size_t i = 0; i < n; ++i) out.x.push_back({rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side)});
