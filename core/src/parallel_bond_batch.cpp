@@ -115,9 +115,7 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
       broken.push_back({c.time_s, point, bb[l], status, 0});
     }
   }
-  scatter(c.out_force_n, kk, f);
-  scatter(c.out_torque_i_nm, kk, add(cross(mul(n, li), f), mom));
-  scatter(c.out_torque_j_nm, kk, sub(cross(mul(n, lj), f), mom));
+  scatter_slots(c.slot, c.slot_of, kk, f, add(cross(mul(n, li), f), mom), sub(cross(mul(n, lj), f), mom));
   return true;
 }
 

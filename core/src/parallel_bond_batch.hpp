@@ -13,6 +13,7 @@
 
 #include "dem/bond/parallel_bond.hpp"
 #include "dem/material.hpp"
+#include "dem/system.hpp"
 #include "dem/vec3.hpp"
 
 namespace dem::detail {
@@ -24,7 +25,9 @@ struct BondBatchContext {
   const double* radius_m;
   const std::array<std::uint32_t, 2>* pair;
   const std::int32_t* bond_of;
-  Vec3 *shear_force_n, *out_force_n, *out_torque_i_nm, *out_torque_j_nm;
+  Vec3* shear_force_n;
+  ForceSlot* slot;                                  ///< System's output slots (dem/system.hpp)
+  const std::array<std::uint32_t, 2>* slot_of;      ///< per pair: {slot seen from i, from j}
   double dt_s, time_s;
   ContactParams contact;
 };

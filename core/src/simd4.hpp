@@ -3,9 +3,11 @@
 /// Four-lane helpers of the batch kernels (parallel_bond_batch.cpp, contact_batch.cpp): GCC vector
 /// extensions, each operation the scalar Vec3 code's in its order (no contraction, no reassociation),
 /// so a lane's result is bit-identical to the scalar one. Private to core/src.
+#include <array>
 #include <cmath>
 #include <cstdint>
 
+#include "dem/system.hpp"
 #include "dem/vec3.hpp"
 
 namespace dem::detail::simd4 {
@@ -42,6 +44,17 @@ inline void scatter(Vec3* a, const Idx& i, const W3& v) {
   for (int l = 0; l < 4; ++l) a[i[l]] = {v.x[l], v.y[l], v.z[l]};
 }
 inline Vec3 lane(const W3& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
+// Each lane's force f and torques on i and j into the pair's two output slots ({f, ti} seen from
+// i, {-f, tj} seen from j; dem/system.hpp).
+inline void scatter_slots(ForceSlot* slot, const std::array<std::uint32_t, 2>* slot_of, const Idx& k, const W3& f,
+                          const W3& ti, const W3& tj) {
+  for (int l = 0; l < 4; ++l) {
+    const auto [si, sj] = slot_of[k[l]];
+    const Vec3 fl = lane(f, l);
+    slot[si] = {fl, lane(ti, l)};
+    slot[sj] = {-fl, lane(tj, l)};
+  }
+}
 
 // contact::rotate_into_plane on four lanes (rigid spin about n, then projection onto the plane).
 inline void rotate_into_plane(W3& v, const W3& n, V spin_dt) {

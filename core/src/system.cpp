@@ -170,33 +170,27 @@ void System::rebuild_neighbors() {
   bond_of_ = std::move(bond_of);
   classify_pairs();
   const std::size_t m = pair_.size();
-  out_force_.assign(m, {});
-  out_torque_i_.assign(m, {});
-  out_torque_j_.assign(m, {});
 
-  // CSR adjacency: for each particle p, its interactions in increasing pair order (fixed gather
-  // order). The list is sorted by (i, j), so every pair (x, p) with x < p comes before every pair
-  // (p, y): p's entries are a run where p is the second end, then a run where it is the first, and
-  // the gather in integrate() needs no per-entry branch on the side.
+  // Output slots in the order integrate() reads them (see system.hpp): the list is sorted by (i, j),
+  // so every pair (x, p) with x < p comes before every pair (p, y); p's slots are a run where p is
+  // the second end, then a run where it is the first, and integrate() sums them front to back.
   csr_offset_.assign(n + 1, 0);
-  csr_mid_.assign(n, 0);
+  std::vector<std::uint32_t> first_run(n, 0);  // where p's run as the first end starts
   for (const Pair& pr : pair_) {
     ++csr_offset_[pr[0] + 1];
     ++csr_offset_[pr[1] + 1];
-    ++csr_mid_[pr[1]];
+    ++first_run[pr[1]];
   }
   for (std::size_t i = 0; i < n; ++i) {
     csr_offset_[i + 1] += csr_offset_[i];
-    csr_mid_[i] += csr_offset_[i];
+    first_run[i] += csr_offset_[i];
   }
-  csr_entry_.assign(2 * m, 0);
+  slot_of_.resize(m);
   {
-    std::vector<std::uint32_t> fill_second(csr_offset_.begin(), csr_offset_.end() - 1), fill_first(csr_mid_);
-    for (std::size_t k = 0; k < m; ++k) {
-      csr_entry_[fill_first[pair_[k][0]]++] = static_cast<std::uint32_t>(k);
-      csr_entry_[fill_second[pair_[k][1]]++] = static_cast<std::uint32_t>(k);
-    }
+    std::vector<std::uint32_t> fill_second(csr_offset_.begin(), csr_offset_.end() - 1);
+    for (std::size_t k = 0; k < m; ++k) slot_of_[k] = {first_run[pair_[k][0]]++, fill_second[pair_[k][1]]++};
   }
+  slot_.assign(2 * m, {});
 
   // Wall candidates: particles within the skin of each wall.
   wall_candidates_.assign(walls.size(), {});
@@ -263,9 +257,8 @@ void System::compute_interactions_with(Model& model) {
     const Vec3 d = p.position_m[j] - p.position_m[i];
     if (!bonded && norm2(d) >= (ri + rj) * (ri + rj)) {
       shear_force_[k] = {};
-      out_force_[k] = {};
-      out_torque_i_[k] = {};
-      out_torque_j_[k] = {};
+      slot_[slot_of_[k][0]] = {};
+      slot_[slot_of_[k][1]] = {-Vec3{}, {}};  // -0, as the force seen from j always is (-f)
       return;
     }
     const contact::PairGeometry g =
@@ -282,9 +275,8 @@ void System::compute_interactions_with(Model& model) {
       const bond::StepSite at{time_s, p.position_m[i] + g.normal * g.lever_i_m};
       model.update(static_cast<std::size_t>(b), g, at, bonds, f, mom, my_broken);
     }
-    out_force_[k] = f;
-    out_torque_i_[k] = cross(g.normal * g.lever_i_m, f) + mom;
-    out_torque_j_[k] = cross(g.normal * g.lever_j_m, f) - mom;
+    slot_[slot_of_[k][0]] = {f, cross(g.normal * g.lever_i_m, f) + mom};
+    slot_[slot_of_[k][1]] = {-f, cross(g.normal * g.lever_j_m, f) - mom};
   };
   if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
     // The pairs without an engaged bond (contact_batch.cpp) and the engaged parallel bonds
@@ -292,7 +284,7 @@ void System::compute_interactions_with(Model& model) {
     // same bits; each pair writes only its own slots, so the split changes no result.
     const detail::BondBatchContext ctx{p.position_m.data(), p.velocity_mps.data(), p.angular_velocity_radps.data(),
                                        p.radius_m.data(), pair_.data(), bond_of_.data(), shear_force_.data(),
-                                       out_force_.data(), out_torque_i_.data(), out_torque_j_.data(), dt, time_s, cp};
+                                       slot_.data(), slot_of_.data(), dt, time_s, cp};
     const std::size_t nloose = loose_pairs_.size(), nbonded = bonded_pairs_.size();
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
     {
@@ -405,16 +397,10 @@ bool System::integrate() {
     Vec3 t = wall_torque_[i];
     wall_force_[i] = {};
     wall_torque_[i] = {};
-    const std::uint32_t mid = csr_mid_[i];
-    for (std::uint32_t e = csr_offset_[i]; e < mid; ++e) {  // pairs (x, i): i is the second end
-      const std::uint32_t k = csr_entry_[e];
-      f -= out_force_[k];
-      t += out_torque_j_[k];
-    }
-    for (std::uint32_t e = mid; e < csr_offset_[i + 1]; ++e) {  // pairs (i, y)
-      const std::uint32_t k = csr_entry_[e];
-      f += out_force_[k];
-      t += out_torque_i_[k];
+    // f - a and f + (-a) are the same IEEE operation: the slots of the pairs (x, i) hold -f.
+    for (std::uint32_t e = csr_offset_[i]; e < csr_offset_[i + 1]; ++e) {
+      f += slot_[e].force_n;
+      t += slot_[e].torque_nm;
     }
     force_[i] = f;
     torque_[i] = t;
@@ -555,8 +541,8 @@ double System::unbalanced_force_ratio() const {
     unbalanced += norm(force_[i]);
     ++np;
   }
-  for (std::size_t k = 0; k < out_force_.size(); ++k) {
-    const double f = norm(out_force_[k]);
+  for (std::size_t k = 0; k < slot_of_.size(); ++k) {
+    const double f = norm(interaction_force_on_i(k));
     if (f > 0.0) {
       contact += f;
       ++nc;
@@ -583,8 +569,8 @@ std::vector<std::uint32_t> System::coordination() const {
 
 std::size_t System::active_interaction_count() const {
   std::size_t c = 0;
-  for (std::size_t k = 0; k < out_force_.size(); ++k)
-    if (norm2(out_force_[k]) > 0.0 || (bond_of_[k] >= 0 && bonds.engaged[static_cast<std::size_t>(bond_of_[k])])) ++c;
+  for (std::size_t k = 0; k < slot_of_.size(); ++k)
+    if (norm2(interaction_force_on_i(k)) > 0.0 || (bond_of_[k] >= 0 && bonds.engaged[static_cast<std::size_t>(bond_of_[k])])) ++c;
   return c;
 }
 

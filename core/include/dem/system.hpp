@@ -4,6 +4,7 @@
 /// differences (leapfrog) with local non-viscous damping (Cundall 1987; PFC). Interaction forces are
 /// computed per pair and gathered per particle in a fixed order, so results are bit-identical for
 /// any number of threads.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -16,6 +17,11 @@
 #include "dem/wall.hpp"
 
 namespace dem {
+
+/// The force and torque one pair exerted on one of its particles in a step (System's output slots).
+struct ForceSlot {
+  Vec3 force_n, torque_nm;
+};
 
 struct Energies {
   double kinetic_j = 0.0;        ///< translational + rotational
@@ -85,10 +91,10 @@ class System {
   [[nodiscard]] int threads_used() const;
 
   /// Read-only view of the interactions for measurement (Love-Weber stress, lab/measurement.hpp):
-  /// the pairs (i < j) of the last step and the force each exerted on its particle i (zero when out
-  /// of contact). Filled by the force loop anyway, so reading them costs the loop nothing.
+  /// the pairs (i < j) of the last step and the force pair k exerted on its particle i (zero when
+  /// out of contact). Filled by the force loop anyway, so reading them costs the loop nothing.
   [[nodiscard]] const std::vector<Pair>& interaction_pairs() const { return pair_; }
-  [[nodiscard]] const std::vector<Vec3>& interaction_force_on_i() const { return out_force_; }
+  [[nodiscard]] Vec3 interaction_force_on_i(std::size_t k) const { return slot_[slot_of_[k][0]].force_n; }
   /// A particle-wall contact at the current positions.
   struct WallContact {
     std::uint32_t wall = 0, particle = 0;
@@ -116,10 +122,13 @@ class System {
   // Pair indices (increasing) with an engaged bond, and the rest: refreshed at each rebuild and
   // after a step in which bonds broke.
   std::vector<std::uint32_t> bonded_pairs_, loose_pairs_;
-  std::vector<Vec3> out_force_, out_torque_i_, out_torque_j_;
-  // Per particle p: entries csr_offset_[p] .. csr_mid_[p] are pairs (x, p), then up to
-  // csr_offset_[p + 1] pairs (p, y); each entry is a pair index.
-  std::vector<std::uint32_t> csr_offset_, csr_mid_, csr_entry_;
+  // What each pair did to each of its particles in the last step, in the order integrate() reads
+  // it: particle p's slots are slot_[csr_offset_[p] .. csr_offset_[p + 1]), first the pairs (x, p)
+  // (p the second end: -f and torque_j), then the pairs (p, y) (f and torque_i), each run in
+  // increasing pair order. slot_of_[k] = {slot seen from i, slot seen from j} of pair k.
+  std::vector<ForceSlot> slot_;
+  std::vector<std::array<std::uint32_t, 2>> slot_of_;
+  std::vector<std::uint32_t> csr_offset_;
   std::vector<std::vector<std::uint32_t>> wall_candidates_;
   std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per candidate slot (index by particle)
   std::vector<Vec3> force_, torque_, wall_force_, wall_torque_;

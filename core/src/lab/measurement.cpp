@@ -60,11 +60,10 @@ Mat3 love_weber_sum(const System& s, const std::vector<std::uint8_t>& inside) {
   if (inside.size() != p.size()) throw InputError("love_weber_sum: selection size differs from the particle count");
   Mat3 sum;
   const auto& pairs = s.interaction_pairs();
-  const auto& force = s.interaction_force_on_i();
-  for (std::size_t k = 0; k < pairs.size() && k < force.size(); ++k) {
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto [i, j] = pairs[k];
     if (!inside[i] && !inside[j]) continue;
-    const Vec3& f = force[k];
+    const Vec3 f = s.interaction_force_on_i(k);
     if (norm2(f) == 0.0) continue;
     // Contact point in the middle of the gap/overlap, as in contact::pair_geometry.
     const Vec3 d = p.position_m[j] - p.position_m[i];
