@@ -4,10 +4,116 @@
 #include "simd4.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 
 
 namespace dem::detail {
 using namespace simd4;
+
+namespace {
+
+using bond::BondConstants;
+using bond::BondState;
+using bond::BondStrength;
+
+// The block loads below read a struct as two groups of four doubles in declaration order.
+static_assert(sizeof(BondConstants) == 8 * sizeof(double) && offsetof(BondConstants, kn_area) == 0 &&
+              offsetof(BondConstants, inv_area) == 4 * sizeof(double) &&
+              offsetof(BondConstants, contact_kn) == 7 * sizeof(double));
+static_assert(sizeof(BondState) == 8 * sizeof(double) && offsetof(BondState, shear_force_n) == sizeof(double) &&
+              offsetof(BondState, twist_moment_nm) == 4 * sizeof(double) &&
+              offsetof(BondState, bend_moment_nm) == 5 * sizeof(double));
+static_assert(sizeof(BondStrength) == 2 * sizeof(double) && offsetof(BondStrength, cohesion_pa) == sizeof(double));
+
+[[gnu::always_inline]] inline V load4(const double* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store4(double* p, V v) { std::memcpy(p, &v, sizeof v); }
+
+// Rows a, b, c, d (four doubles each) to columns: out[q] = {a[q], b[q], c[q], d[q]} (its own inverse).
+[[gnu::always_inline]] inline void transpose4(V& a, V& b, V& c, V& d) {
+  using I = M;
+  const V t0 = __builtin_shuffle(a, b, I{0, 4, 2, 6}), t1 = __builtin_shuffle(a, b, I{1, 5, 3, 7});
+  const V t2 = __builtin_shuffle(c, d, I{0, 4, 2, 6}), t3 = __builtin_shuffle(c, d, I{1, 5, 3, 7});
+  a = __builtin_shuffle(t0, t2, I{0, 1, 4, 5});
+  b = __builtin_shuffle(t1, t3, I{0, 1, 4, 5});
+  c = __builtin_shuffle(t0, t2, I{2, 3, 6, 7});
+  d = __builtin_shuffle(t1, t3, I{2, 3, 6, 7});
+}
+
+// What a group of four bonds carries into the step: constants, strengths, rest distance and state.
+struct BondLanes {
+  V kn_area, ks_area, kn_inertia, ks_polar, inv_area, r_over_i, r_over_j, contact_kn;
+  V tensile, cohesion, rest, mt;
+  W3 fs, mb;
+};
+
+// Four consecutive bonds b .. b + 3 (the usual group: pairs and bonds are both in (i, j) order):
+// contiguous loads transposed in registers, the same values as the lane-by-lane loads.
+[[gnu::always_inline]] inline BondLanes load_consecutive(const bond::ParallelBondModel& model, const bond::BondTable& table, std::uint32_t b) {
+  BondLanes o;
+  const double* k = &model.constants[b].kn_area;
+  V r0 = load4(k), r1 = load4(k + 8), r2 = load4(k + 16), r3 = load4(k + 24);
+  transpose4(r0, r1, r2, r3);
+  o.kn_area = r0, o.ks_area = r1, o.kn_inertia = r2, o.ks_polar = r3;
+  r0 = load4(k + 4), r1 = load4(k + 12), r2 = load4(k + 20), r3 = load4(k + 28);
+  transpose4(r0, r1, r2, r3);
+  o.inv_area = r0, o.r_over_i = r1, o.r_over_j = r2, o.contact_kn = r3;
+  const double* g = &model.strength[b].tensile_pa;
+  const V g0 = load4(g), g1 = load4(g + 4);  // t0 c0 t1 c1 | t2 c2 t3 c3
+  o.tensile = __builtin_shuffle(g0, g1, M{0, 2, 4, 6});
+  o.cohesion = __builtin_shuffle(g0, g1, M{1, 3, 5, 7});
+  o.rest = load4(table.rest_distance_m.data() + b);
+  const double* st = &model.state[b].normal_force_n;
+  r0 = load4(st), r1 = load4(st + 8), r2 = load4(st + 16), r3 = load4(st + 24);
+  transpose4(r0, r1, r2, r3);  // r0: normal force (recomputed, not read)
+  o.fs = {r1, r2, r3};
+  r0 = load4(st + 4), r1 = load4(st + 12), r2 = load4(st + 20), r3 = load4(st + 28);
+  transpose4(r0, r1, r2, r3);
+  o.mt = r0, o.mb = {r1, r2, r3};
+  return o;
+}
+
+// Any four bonds, lane by lane.
+[[gnu::always_inline]] inline BondLanes load_scattered(const bond::ParallelBondModel& model, const bond::BondTable& table, const Idx& bb) {
+  BondLanes o;
+  const auto& k_of = model.constants;
+  auto field = [&](double BondConstants::*m) { return V{k_of[bb[0]].*m, k_of[bb[1]].*m, k_of[bb[2]].*m, k_of[bb[3]].*m}; };
+  o.kn_area = field(&BondConstants::kn_area), o.ks_area = field(&BondConstants::ks_area);
+  o.kn_inertia = field(&BondConstants::kn_inertia), o.ks_polar = field(&BondConstants::ks_polar);
+  o.inv_area = field(&BondConstants::inv_area), o.r_over_i = field(&BondConstants::radius_over_inertia);
+  o.r_over_j = field(&BondConstants::radius_over_polar), o.contact_kn = field(&BondConstants::contact_kn);
+  const auto& sg = model.strength;
+  o.tensile = V{sg[bb[0]].tensile_pa, sg[bb[1]].tensile_pa, sg[bb[2]].tensile_pa, sg[bb[3]].tensile_pa};
+  o.cohesion = V{sg[bb[0]].cohesion_pa, sg[bb[1]].cohesion_pa, sg[bb[2]].cohesion_pa, sg[bb[3]].cohesion_pa};
+  o.rest = gather(table.rest_distance_m.data(), bb);
+  const auto& st = model.state;
+  auto state3 = [&](Vec3 BondState::*m) {
+    return W3{V{(st[bb[0]].*m).x, (st[bb[1]].*m).x, (st[bb[2]].*m).x, (st[bb[3]].*m).x},
+              V{(st[bb[0]].*m).y, (st[bb[1]].*m).y, (st[bb[2]].*m).y, (st[bb[3]].*m).y},
+              V{(st[bb[0]].*m).z, (st[bb[1]].*m).z, (st[bb[2]].*m).z, (st[bb[3]].*m).z}};
+  };
+  o.fs = state3(&BondState::shear_force_n);
+  o.mb = state3(&BondState::bend_moment_nm);
+  o.mt = V{st[bb[0]].twist_moment_nm, st[bb[1]].twist_moment_nm, st[bb[2]].twist_moment_nm, st[bb[3]].twist_moment_nm};
+  return o;
+}
+
+// The new state of four consecutive intact bonds, transposed back and stored as blocks.
+[[gnu::always_inline]] inline void store_consecutive(bond::ParallelBondModel& model, std::uint32_t b, V fnb, const W3& fs, V mt, const W3& mb) {
+  double* st = &model.state[b].normal_force_n;
+  V r0 = fnb, r1 = fs.x, r2 = fs.y, r3 = fs.z;
+  transpose4(r0, r1, r2, r3);
+  store4(st, r0), store4(st + 8, r1), store4(st + 16, r2), store4(st + 24, r3);
+  r0 = mt, r1 = mb.x, r2 = mb.y, r3 = mb.z;
+  transpose4(r0, r1, r2, r3);
+  store4(st + 4, r0), store4(st + 12, r1), store4(st + 20, r2), store4(st + 28, r3);
+}
+
+}  // namespace
 
 // A clone for AVX2 machines (4 lanes per instruction, no FMA: the same roundings) beside the
 // baseline one, chosen when the library loads; builds stay -march independent.
@@ -47,37 +153,24 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
   const W3 spin = sub(wj, wi);
   const V spin_dt = (all(0.5) * dot(add(wi, wj), n)) * dt;
 
+  // The bonds' constants, strengths and state (four consecutive bonds: block loads).
+  const bool consecutive = bb[1] == bb[0] + 1 && bb[2] == bb[0] + 2 && bb[3] == bb[0] + 3;
+  const BondLanes bl = consecutive ? load_consecutive(model, table, bb[0]) : load_scattered(model, table, bb);
+
   // contact::linear_contact_force while the bonded pair overlaps (kn cached with the bond)
-  const auto& k_of = model.constants;
   const M overlap = gap < all(0.0);
-  const V kn{k_of[bb[0]].contact_kn, k_of[bb[1]].contact_kn, k_of[bb[2]].contact_kn, k_of[bb[3]].contact_kn};
   W3 sh = gather(c.shear_force_n, kk);
-  W3 f = linear_contact(overlap, kn, gap, n, vt, spin_dt, dt, c.contact.stiffness_ratio, c.contact.friction, sh);
+  W3 f = linear_contact(overlap, bl.contact_kn, gap, n, vt, spin_dt, dt, c.contact.stiffness_ratio, c.contact.friction, sh);
   scatter(c.shear_force_n, kk, sh);
 
   // bond::update_bond
-  auto field = [&](double bond::BondConstants::*m) {
-    return V{k_of[bb[0]].*m, k_of[bb[1]].*m, k_of[bb[2]].*m, k_of[bb[3]].*m};
-  };
-  const V kn_area = field(&bond::BondConstants::kn_area), ks_area = field(&bond::BondConstants::ks_area);
-  const V kn_inertia = field(&bond::BondConstants::kn_inertia), ks_polar = field(&bond::BondConstants::ks_polar);
-  const V inv_area = field(&bond::BondConstants::inv_area);
-  const V r_over_i = field(&bond::BondConstants::radius_over_inertia);
-  const V r_over_j = field(&bond::BondConstants::radius_over_polar);
-  const auto& sg = model.strength;
-  const V tensile{sg[bb[0]].tensile_pa, sg[bb[1]].tensile_pa, sg[bb[2]].tensile_pa, sg[bb[3]].tensile_pa};
-  const V cohesion{sg[bb[0]].cohesion_pa, sg[bb[1]].cohesion_pa, sg[bb[2]].cohesion_pa, sg[bb[3]].cohesion_pa};
+  const V kn_area = bl.kn_area, ks_area = bl.ks_area, kn_inertia = bl.kn_inertia, ks_polar = bl.ks_polar;
+  const V inv_area = bl.inv_area, r_over_i = bl.r_over_i, r_over_j = bl.r_over_j;
+  const V tensile = bl.tensile, cohesion = bl.cohesion, rest = bl.rest;
+  W3 fs = bl.fs, mb = bl.mb;
+  V mt = bl.mt;
   auto& st = model.state;
   bond::BondState* s4[4] = {&st[bb[0]], &st[bb[1]], &st[bb[2]], &st[bb[3]]};
-  auto state3 = [&](Vec3 bond::BondState::*m) {
-    return W3{V{(s4[0]->*m).x, (s4[1]->*m).x, (s4[2]->*m).x, (s4[3]->*m).x},
-              V{(s4[0]->*m).y, (s4[1]->*m).y, (s4[2]->*m).y, (s4[3]->*m).y},
-              V{(s4[0]->*m).z, (s4[1]->*m).z, (s4[2]->*m).z, (s4[3]->*m).z}};
-  };
-  W3 fs = state3(&bond::BondState::shear_force_n);
-  W3 mb = state3(&bond::BondState::bend_moment_nm);
-  V mt{s4[0]->twist_moment_nm, s4[1]->twist_moment_nm, s4[2]->twist_moment_nm, s4[3]->twist_moment_nm};
-  const V rest = gather(table.rest_distance_m.data(), bb);
 
   const V fnb = kn_area * (dist - rest);
   rotate_into_plane(fs, n, spin_dt);
@@ -99,20 +192,24 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
 
   f = select(intact, add(f, add(mul(n, fnb), fs)), f);
   const W3 mom = select(intact, add(zero, add(mul(n, mt), mb)), zero);
-  for (int l = 0; l < 4; ++l) {
-    bond::BondState& s = *s4[l];
-    if (intact[l]) {
-      s.normal_force_n = fnb[l];
-      s.shear_force_n = lane(fs, l);
-      s.twist_moment_nm = mt[l];
-      s.bend_moment_nm = lane(mb, l);
-    } else {  // as ParallelBondModel::update: zeroed, disengaged, recorded at the contact point
-      s = bond::BondState{};
-      const bond::BondStatus status = tension[l] ? bond::BondStatus::BrokenTension : bond::BondStatus::BrokenShear;
-      table.status[bb[l]] = status;
-      table.engaged[bb[l]] = 0;
-      const Vec3 point = lane(xi, l) + lane(n, l) * li[l];
-      broken.push_back({c.time_s, point, bb[l], status, 0});
+  if (consecutive && !any(~intact)) {
+    store_consecutive(model, bb[0], fnb, fs, mt, mb);
+  } else {
+    for (int l = 0; l < 4; ++l) {
+      bond::BondState& s = *s4[l];
+      if (intact[l]) {
+        s.normal_force_n = fnb[l];
+        s.shear_force_n = lane(fs, l);
+        s.twist_moment_nm = mt[l];
+        s.bend_moment_nm = lane(mb, l);
+      } else {  // as ParallelBondModel::update: zeroed, disengaged, recorded at the contact point
+        s = bond::BondState{};
+        const bond::BondStatus status = tension[l] ? bond::BondStatus::BrokenTension : bond::BondStatus::BrokenShear;
+        table.status[bb[l]] = status;
+        table.engaged[bb[l]] = 0;
+        const Vec3 point = lane(xi, l) + lane(n, l) * li[l];
+        broken.push_back({c.time_s, point, bb[l], status, 0});
+      }
     }
   }
   scatter_slots(c.slot, c.slot_of, kk, f, add(cross(mul(n, li), f), mom), sub(cross(mul(n, lj), f), mom));
