@@ -106,4 +106,36 @@ TEST(BondBatch, EveryCopyOfABondedPairMatchesThePairSteppedAlone) {
   for (std::size_t c = 1; c < motion.size(); ++c) EXPECT_EQ(fast_all.bonds.status[c], dem::BondStatus::Intact);
 }
 
+// A bond broken in the middle of the table leaves the four engaged ones around it non-consecutive
+// (bonds 0, 2, 3, 4): that group is loaded lane by lane, the usual one (0-3 before the break) as
+// blocks; both must still give every intact copy the forces and torques of the pair stepped alone.
+TEST(BondBatch, AGroupAroundABrokenBondMatchesThePairsSteppedAlone) {
+  dem::MaterialParams m;
+  m.bond.tensile_strength_pa = 5e6;
+  std::vector<Motion> motion = {
+      {{1e-4, 0, 0}, {}, {}},
+      {{5e-2, 0, 0}, {}, {}},  // fast stretch: breaks bond 1 early
+      {{0, 1e-5, 0}, {}, {}},
+      {{}, {0, 0, -5e-4}, {0, 0, 5e-4}},
+      {{}, {}, {1e-3, 0, 0}},
+  };
+  dem::System one = make_copies(1, m, 0.0);
+  const double dt = one.critical_time_step();
+  const int n = 200;
+  dem::System all = make_copies(motion.size(), m, dt);
+  drive(all, motion, n);
+  ASSERT_EQ(all.bonds.events.size(), 1u);
+  EXPECT_EQ(all.bonds.events[0].bond, 1u);
+  for (std::size_t c = 0; c < motion.size(); ++c) {
+    if (c == 1) continue;
+    dem::System alone = make_copies(1, m, dt);
+    drive(alone, {motion[c]}, n);
+    for (std::size_t e = 0; e < 2; ++e) {
+      expect_same(all.last_force()[2 * c + e], alone.last_force()[e], "force", c);
+      expect_same(all.last_torque()[2 * c + e], alone.last_torque()[e], "torque", c);
+    }
+    EXPECT_EQ(all.bonds.status[c], dem::BondStatus::Intact) << "copy " << c;
+  }
+}
+
 }  // namespace
