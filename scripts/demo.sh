@@ -15,7 +15,10 @@ echo "== 2. DEM: uniaxial compression of a 150 mm Gravel A cube at the paper's b
 echo
 if "$bin" calibrate --help >/dev/null 2>&1; then
   echo "== 3. Calibration: bond strength of Crushed A warm-started by the estimator (coarse, 2 packings)"
-  "$bin" calibrate --mix "Crushed A" --start estimator --seeds 2 --resolution coarse --h5 "$out/crushed_a_calibration.h5"
+  # --restart: a history from the same inputs resumes; one from other inputs (an older demcal's
+  # defaults) is discarded instead of stopping the demo
+  "$bin" calibrate --mix "Crushed A" --start estimator --seeds 2 --resolution coarse --restart \
+    --h5 "$out/crushed_a_calibration.h5"
   echo
 fi
 echo "== 4. Closing the loop: residual analysis of the estimator on Table 2"
