@@ -169,8 +169,6 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
   const V tensile = bl.tensile, cohesion = bl.cohesion, rest = bl.rest;
   W3 fs = bl.fs, mb = bl.mb;
   V mt = bl.mt;
-  auto& st = model.state;
-  bond::BondState* s4[4] = {&st[bb[0]], &st[bb[1]], &st[bb[2]], &st[bb[3]]};
 
   const V fnb = kn_area * (dist - rest);
   rotate_into_plane(fs, n, spin_dt);
@@ -196,7 +194,7 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
     store_consecutive(model, bb[0], fnb, fs, mt, mb);
   } else {
     for (int l = 0; l < 4; ++l) {
-      bond::BondState& s = *s4[l];
+      bond::BondState& s = model.state[bb[l]];
       if (intact[l]) {
         s.normal_force_n = fnb[l];
         s.shear_force_n = lane(fs, l);

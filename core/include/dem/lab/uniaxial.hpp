@@ -24,8 +24,9 @@ struct UniaxialProgress {
 };
 
 struct UniaxialOptions : LoadingOptions {  ///< measure_spheres: along x at mid-height (profile at the peak)
-  // dt = 0.8 x the critical step, the default of YADE's GlobalStiffnessTimeStepper (Smilauer et al.
-  // 2015); the peak stress is converged there (docs/performance.md: seeds 1-10 at 0.3, 0.5 and 0.8).
+  // dt = 0.8 x the critical step, the default timestepSafetyCoefficient of YADE's
+  // GlobalStiffnessTimeStepper (YADE 2023.02a, docs/sources.md); the peak stress is converged there
+  // (docs/performance.md: seeds 1-10 at 0.3, 0.5 and 0.8).
   UniaxialOptions() { time_step_safety = 0.8; }
   double strain_rate_per_s = 0.5;      ///< platen closing speed / specimen height (both platens move)
   double stop_fraction = 0.7;          ///< stop after the peak once stress < stop_fraction * peak
