@@ -29,7 +29,7 @@ void step_four_loose_pairs(const BondBatchContext& c, const std::uint32_t* k4) {
   const M near = ~(d2 >= reach * reach);  // the scalar step skips a pair only where this is false
   if (!any(near)) {
     scatter(c.shear_force_n, kk, zero);
-    scatter_slots(c.slot, c.slot_of, kk, zero, zero, zero);
+    add_nothing(c.out, kk, ii, jj);
     return;
   }
   const W3 vi = gather(c.velocity_mps, ii), vj = gather(c.velocity_mps, jj);
@@ -48,8 +48,8 @@ void step_four_loose_pairs(const BondBatchContext& c, const std::uint32_t* k4) {
   W3 sh = gather(c.shear_force_n, kk);
   const W3 f = linear_contact(overlap, kn, gap, n, vt, spin_dt, dt, c.contact.stiffness_ratio, c.contact.friction, sh);
   scatter(c.shear_force_n, kk, sh);
-  scatter_slots(c.slot, c.slot_of, kk, f, select(near, add(cross(mul(n, li), f), zero), zero),
-                select(near, sub(cross(mul(n, lj), f), zero), zero));
+  add_outputs(c.out, kk, ii, jj, f, select(near, add(cross(mul(n, li), f), zero), zero),
+              select(near, sub(cross(mul(n, lj), f), zero), zero));
 }
 
 }  // namespace dem::detail

@@ -509,10 +509,11 @@ std::vector<std::string> SpecimenGeometry::validate() const {
 
 // v4: placement keeps trying past 200 tries (packings that needed more differ from v3 ones).
 // v5: genesis at 2.2 times the time step (issue 13): every packing differs.
+// v6: the placed particles in spatial order and the step's force blocks (issue 13): every packing differs.
 std::string packing_key(const std::vector<SieveFraction>& fractions, const GenesisOptions& o) {
   std::ostringstream s;
   s.precision(17);
-  s << "v5|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
+  s << "v6|" << to_string(o.geometry.shape) << '|' << o.geometry.width_m << '|' << o.geometry.height_m << '|'
     << to_string(o.resolution) << '|' << o.target_particles.value_or(-1.0) << '|' << o.cutoff_m.value_or(-1.0) << '|'
     << o.max_size_ratio << '|' << o.target_porosity << '|' << o.isotropic_stress_pa << '|' << o.isotropic_tolerance
     << '|' << o.equilibrium_ratio << '|' << o.min_coordination << '|' << o.bond_gap_ratio << '|'
@@ -642,6 +643,22 @@ Packing generate_packing(const std::vector<SieveFraction>& fractions, const Gene
                      " tries at half size; likely cause: a specimen too small for the grading at this particle count");
     s.particles.add(x, r, kGenesisDensity);
     grid[cell_of(x)].push_back(static_cast<std::uint32_t>(i));
+  }
+  // The placed particles in spatial order, their sizes with them: neighbours sit close in memory for
+  // every genesis step (the pair list and System's force blocks, dem/system.hpp), not only in the packing.
+  {
+    const double rlow = *std::min_element(radius.begin(), radius.end());
+    const auto order = spatial_order(s.particles.position_m, 2.0 * (rlow + rmax));
+    Particles sorted;
+    sorted.reserve(count);
+    std::vector<double> sorted_radius;
+    sorted_radius.reserve(count);
+    for (std::size_t i : order) {
+      sorted.add(s.particles.position_m[i], radius[i], kGenesisDensity);
+      sorted_radius.push_back(radius[i]);
+    }
+    s.particles = std::move(sorted);
+    radius = std::move(sorted_radius);
   }
   // Density scaling for this static problem (as PFC does): m_i proportional to R_i makes every
   // particle's critical time step equal, so a polydisperse packing settles as fast as a monodisperse one.

@@ -210,7 +210,7 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
       }
     }
   }
-  scatter_slots(c.slot, c.slot_of, kk, f, add(cross(mul(n, li), f), mom), sub(cross(mul(n, lj), f), mom));
+  add_outputs(c.out, kk, ii, jj, f, add(cross(mul(n, li), f), mom), sub(cross(mul(n, lj), f), mom));
   return true;
 }
 

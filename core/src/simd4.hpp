@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "dem/system.hpp"
+#include "parallel_bond_batch.hpp"
 #include "dem/vec3.hpp"
 
 namespace dem::detail::simd4 {
@@ -44,16 +45,13 @@ inline void scatter(Vec3* a, const Idx& i, const W3& v) {
   for (int l = 0; l < 4; ++l) a[i[l]] = {v.x[l], v.y[l], v.z[l]};
 }
 inline Vec3 lane(const W3& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
-// Each lane's force f and torques on i and j into the pair's two output slots ({f, ti} seen from
-// i, {-f, tj} seen from j; dem/system.hpp).
-inline void scatter_slots(ForceSlot* slot, const std::array<std::uint32_t, 2>* slot_of, const Idx& k, const W3& f,
-                          const W3& ti, const W3& tj) {
-  for (int l = 0; l < 4; ++l) {
-    const auto [si, sj] = slot_of[k[l]];
-    const Vec3 fl = lane(f, l);
-    slot[si] = {fl, lane(ti, l)};
-    slot[sj] = {-fl, lane(tj, l)};
-  }
+// Each lane's force f and torques on i and j into System's force accumulation, lane by lane.
+inline void add_outputs(const PairOutputs& out, const Idx& k, const Idx& i, const Idx& j, const W3& f, const W3& ti,
+                        const W3& tj) {
+  for (int l = 0; l < 4; ++l) out.add(k[l], i[l], j[l], lane(f, l), lane(ti, l), lane(tj, l));
+}
+inline void add_nothing(const PairOutputs& out, const Idx& k, const Idx& i, const Idx& j) {
+  for (int l = 0; l < 4; ++l) out.add_nothing(k[l], i[l], j[l]);
 }
 
 // contact::rotate_into_plane on four lanes (rigid spin about n, then projection onto the plane).

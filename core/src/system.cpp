@@ -168,29 +168,39 @@ void System::rebuild_neighbors() {
   pair_ = std::move(fresh);
   shear_force_ = std::move(shear);
   bond_of_ = std::move(bond_of);
-  classify_pairs();
   const std::size_t m = pair_.size();
 
-  // Output slots in the order integrate() reads them (see system.hpp): the list is sorted by (i, j),
-  // so every pair (x, p) with x < p comes before every pair (p, y); p's slots are a run where p is
-  // the second end, then a run where it is the first, and integrate() sums them front to back.
-  csr_offset_.assign(n + 1, 0);
-  std::vector<std::uint32_t> first_run(n, 0);  // where p's run as the first end starts
-  for (const Pair& pr : pair_) {
-    ++csr_offset_[pr[0] + 1];
-    ++csr_offset_[pr[1] + 1];
-    ++first_run[pr[1]];
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    csr_offset_[i + 1] += csr_offset_[i];
-    first_run[i] += csr_offset_[i];
-  }
-  slot_of_.resize(m);
+  // Force accumulation blocks (system.hpp): about n / 32 particles each, at least 256, a power of
+  // two; from the particle count alone, so that every thread count sums in the same order.
+  block_shift_ = 8;
+  while ((std::size_t{1} << block_shift_) * 32 < n) ++block_shift_;
+  const std::size_t nblocks = n == 0 ? 0 : ((n - 1) >> block_shift_) + 1;
+  pair_block_begin_.assign(nblocks + 1, static_cast<std::uint32_t>(m));
+  for (std::size_t k = m; k-- > 0;) pair_block_begin_[pair_[k][0] >> block_shift_] = static_cast<std::uint32_t>(k);
+  for (std::size_t b = nblocks; b-- > 0;) pair_block_begin_[b] = std::min(pair_block_begin_[b], pair_block_begin_[b + 1]);
+  // The cross-block pairs' slots, per second end j in increasing pair order (the list is sorted).
+  foreign_offset_.assign(n + 1, 0);
+  for (const Pair& pr : pair_)
+    if ((pr[0] ^ pr[1]) >> block_shift_) ++foreign_offset_[pr[1] + 1];
+  for (std::size_t i = 0; i < n; ++i) foreign_offset_[i + 1] += foreign_offset_[i];
+  // The slots themselves in pair order (each block writes a run of its own, no line shared
+  // between threads but at the runs' ends); foreign_read_ lists each particle's slots in increasing
+  // pair order.
+  foreign_of_.assign(m, 0);
+  foreign_read_.assign(foreign_offset_[n], 0);
   {
-    std::vector<std::uint32_t> fill_second(csr_offset_.begin(), csr_offset_.end() - 1);
-    for (std::size_t k = 0; k < m; ++k) slot_of_[k] = {first_run[pair_[k][0]]++, fill_second[pair_[k][1]]++};
+    std::vector<std::uint32_t> fill(foreign_offset_.begin(), foreign_offset_.end() - 1);
+    std::uint32_t next = 0;
+    for (std::size_t k = 0; k < m; ++k)
+      if ((pair_[k][0] ^ pair_[k][1]) >> block_shift_) {
+        foreign_of_[k] = next;
+        foreign_read_[fill[pair_[k][1]]++] = next++;
+      }
   }
-  slot_.assign(2 * m, {});
+  foreign_.assign(foreign_offset_[n], {});
+  pair_force_.assign(m, {});
+  accum_.assign(n, {});
+  classify_pairs();
 
   // Wall candidates: particles within the skin of each wall.
   wall_candidates_.assign(walls.size(), {});
@@ -233,6 +243,27 @@ double System::max_displacement_since_rebuild() const {
   return std::sqrt(d2);
 }
 
+// Thread t's run of force blocks: cut where the pair count reaches t / nt of the list, so that the
+// runs carry about equal work (blocks of equal particle counts do not: about 53 / 47 at 20,000
+// particles). The result of a step does not depend on the split, only its speed does; a thread
+// runs the same blocks in compute_interactions_with and integrate, and so reads what it wrote.
+std::array<std::size_t, 2> System::thread_blocks(int t, int nt) const {
+  const std::size_t nblocks = pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1;
+  if (nt <= 1) return {0, nblocks};
+  const std::size_t m = pair_.size();
+  auto cut = [&](int q) -> std::size_t {
+    if (q <= 0) return 0;
+    if (q >= nt) return nblocks;
+    const std::size_t target = m * static_cast<std::size_t>(q) / static_cast<std::size_t>(nt);
+    // First block starting at or after the target, or the one before it if that start is nearer.
+    const auto it = std::lower_bound(pair_block_begin_.begin(), pair_block_begin_.end() - 1, target);
+    auto b = static_cast<std::size_t>(it - pair_block_begin_.begin());
+    if (b > 0 && target - pair_block_begin_[b - 1] < (b < nblocks ? pair_block_begin_[b] : m) - target) --b;
+    return b;
+  };
+  return {cut(t), cut(t + 1)};
+}
+
 void System::compute_interactions() {
   std::visit([this](auto& model) { compute_interactions_with(model); }, bonds.model);
 }
@@ -248,6 +279,13 @@ void System::compute_interactions_with(Model& model) {
   auto& broken = broken_scratch_;
   broken.resize(static_cast<std::size_t>(nthreads));
   for (auto& v : broken) v.clear();
+  const detail::PairOutputs out{accum_.data(), pair_force_.data(), foreign_.data(), foreign_of_.data(), block_shift_};
+  const std::size_t nblocks = pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1;
+  const std::size_t n = p.size();
+  auto clear_block = [&](std::size_t blk) {
+    std::fill(accum_.begin() + static_cast<std::ptrdiff_t>(blk << block_shift_),
+              accum_.begin() + static_cast<std::ptrdiff_t>(std::min(n, (blk + 1) << block_shift_)), ForceSlot{});
+  };
   // One pair of the list, any model (scalar): skipped when neither bonded nor overlapping.
   auto pair_step = [&](std::size_t k, std::vector<BreakEvent>& my_broken) {
     const std::uint32_t i = pair_[k][0], j = pair_[k][1];
@@ -257,8 +295,7 @@ void System::compute_interactions_with(Model& model) {
     const Vec3 d = p.position_m[j] - p.position_m[i];
     if (!bonded && norm2(d) >= (ri + rj) * (ri + rj)) {
       shear_force_[k] = {};
-      slot_[slot_of_[k][0]] = {};
-      slot_[slot_of_[k][1]] = {-Vec3{}, {}};  // -0, as the force seen from j always is (-f)
+      out.add_nothing(static_cast<std::uint32_t>(k), i, j);
       return;
     }
     const contact::PairGeometry g =
@@ -275,41 +312,41 @@ void System::compute_interactions_with(Model& model) {
       const bond::StepSite at{time_s, p.position_m[i] + g.normal * g.lever_i_m};
       model.update(static_cast<std::size_t>(b), g, at, bonds, f, mom, my_broken);
     }
-    slot_[slot_of_[k][0]] = {f, cross(g.normal * g.lever_i_m, f) + mom};
-    slot_[slot_of_[k][1]] = {-f, cross(g.normal * g.lever_j_m, f) - mom};
+    out.add(static_cast<std::uint32_t>(k), i, j, f, cross(g.normal * g.lever_i_m, f) + mom,
+            cross(g.normal * g.lever_j_m, f) - mom);
   };
+  // Any block may run on any thread (each writes only its own sums, pairs and slots, system.hpp);
+  // each thread steps the run of blocks that it then integrates (thread_blocks).
   if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
-    // The pairs without an engaged bond (contact_batch.cpp) and the engaged parallel bonds
-    // (parallel_bond_batch.cpp) four at a time: the same operations per pair as pair_step, so the
-    // same bits; each pair writes only its own slots, so the split changes no result.
+    // The block's pairs without an engaged bond (contact_batch.cpp), then its engaged parallel bonds
+    // (parallel_bond_batch.cpp), four at a time: the same operations per pair as pair_step.
     const detail::BondBatchContext ctx{p.position_m.data(), p.velocity_mps.data(), p.angular_velocity_radps.data(),
                                        p.radius_m.data(), pair_.data(), bond_of_.data(), shear_force_.data(),
-                                       slot_.data(), slot_of_.data(), dt, time_s, cp};
-    const std::size_t nloose = loose_pairs_.size(), nbonded = bonded_pairs_.size();
+                                       out, dt, time_s, cp};
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
     {
       std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
-      // Static blocks of whole groups of four per thread, the remainder to the last thread.
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-      const std::size_t loose_groups = nloose / 4;
-      const std::size_t loose_begin = 4 * (loose_groups * t / nt);
-      const std::size_t loose_end = t + 1 == nt ? nloose : 4 * (loose_groups * (t + 1) / nt);
-      detail::step_loose_pairs(ctx, loose_pairs_.data() + loose_begin, loose_end - loose_begin,
-                               [&](std::uint32_t k) { pair_step(k, my_broken); });
-      const std::size_t groups = nbonded / 4;
-      const std::size_t begin = 4 * (groups * t / nt);
-      const std::size_t end = t + 1 == nt ? nbonded : 4 * (groups * (t + 1) / nt);
-      detail::step_engaged_parallel_bonds(ctx, model, bonds, bonded_pairs_.data() + begin, end - begin, my_broken,
-                                          [&](std::uint32_t k) { pair_step(k, my_broken); });
+      const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
+      for (std::size_t blk = first; blk < last; ++blk) {
+        clear_block(blk);
+        detail::step_loose_pairs(ctx, loose_pairs_.data() + loose_block_begin_[blk],
+                                 loose_block_begin_[blk + 1] - loose_block_begin_[blk],
+                                 [&](std::uint32_t k) { pair_step(k, my_broken); });
+        detail::step_engaged_parallel_bonds(ctx, model, bonds, bonded_pairs_.data() + bonded_block_begin_[blk],
+                                            bonded_block_begin_[blk + 1] - bonded_block_begin_[blk], my_broken,
+                                            [&](std::uint32_t k) { pair_step(k, my_broken); });
+      }
     }
   } else {
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
     {
       // This thread's break records, looked up once per step rather than once per bonded pair.
       std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-      for (std::size_t k = 0; k < m; ++k) pair_step(k, my_broken);
+      const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
+      for (std::size_t blk = first; blk < last; ++blk) {
+        clear_block(blk);
+        for (std::size_t k = pair_block_begin_[blk]; k < pair_block_begin_[blk + 1]; ++k) pair_step(k, my_broken);
+      }
     }
   }
   std::size_t nb = 0;
@@ -321,17 +358,31 @@ void System::compute_interactions_with(Model& model) {
       return a.bond != c.bond ? a.bond < c.bond : a.element < c.element;
     });
     bonds.events.insert(bonds.events.end(), all.begin(), all.end());
-    classify_pairs();  // the broken bonds' pairs leave the engaged list
+    // The broken bonds' pairs leave the engaged list once they are 0.2 % of it (until then their groups
+    // take the scalar path, which gives the same bits): classifying is a serial pass over every pair,
+    // about a tenth of a 2-thread step at 20,000 particles, and bonds break in most post-peak steps.
+    stale_bonded_ += nb;
+    if (stale_bonded_ * 512 > bonded_pairs_.size()) classify_pairs();
   }
 }
 
 void System::classify_pairs() {
+  stale_bonded_ = 0;
   bonded_pairs_.clear();
   loose_pairs_.clear();
-  for (std::size_t k = 0; k < pair_.size(); ++k) {
-    const std::int32_t b = bond_of_[k];
-    (b >= 0 && bonds.engaged[static_cast<std::size_t>(b)] ? bonded_pairs_ : loose_pairs_).push_back(static_cast<std::uint32_t>(k));
+  const std::size_t nblocks = pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1;
+  loose_block_begin_.assign(nblocks + 1, 0);
+  bonded_block_begin_.assign(nblocks + 1, 0);
+  for (std::size_t blk = 0; blk < nblocks; ++blk) {
+    loose_block_begin_[blk] = static_cast<std::uint32_t>(loose_pairs_.size());
+    bonded_block_begin_[blk] = static_cast<std::uint32_t>(bonded_pairs_.size());
+    for (std::size_t k = pair_block_begin_[blk]; k < pair_block_begin_[blk + 1]; ++k) {
+      const std::int32_t b = bond_of_[k];
+      (b >= 0 && bonds.engaged[static_cast<std::size_t>(b)] ? bonded_pairs_ : loose_pairs_).push_back(static_cast<std::uint32_t>(k));
+    }
   }
+  loose_block_begin_[nblocks] = static_cast<std::uint32_t>(loose_pairs_.size());
+  bonded_block_begin_[nblocks] = static_cast<std::uint32_t>(bonded_pairs_.size());
 }
 
 void System::compute_walls() {
@@ -391,33 +442,44 @@ bool System::integrate() {
   const double keep = 1.0 - background_damping_per_step;
   double vmax2 = 0.0, rel2 = 0.0;  // max |v|^2 and max (|v| dt / R)^2 over the particles
   const int nthreads = threads_used();
-#pragma omp parallel for schedule(static) num_threads(nthreads) reduction(max : vmax2, rel2) if (nthreads > 1)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = wall_force_[i] + gravity_mps2 * p.mass_kg[i];
-    Vec3 t = wall_torque_[i];
-    wall_force_[i] = {};
-    wall_torque_[i] = {};
-    // f - a and f + (-a) are the same IEEE operation: the slots of the pairs (x, i) hold -f.
-    for (std::uint32_t e = csr_offset_[i]; e < csr_offset_[i + 1]; ++e) {
-      f += slot_[e].force_n;
-      t += slot_[e].torque_nm;
-    }
-    force_[i] = f;
-    torque_[i] = t;
-    if (!p.kinematic[i]) {
-      p.velocity_mps[i] += damped(f, p.velocity_mps[i], alpha) * (p.inv_mass_per_kg[i] * dt);
-      p.angular_velocity_radps[i] += damped(t, p.angular_velocity_radps[i], alpha) * (p.inv_inertia_per_kgm2[i] * dt);
-      if (keep != 1.0) {
-        p.velocity_mps[i] *= keep;
-        p.angular_velocity_radps[i] *= keep;
+  // By force blocks, split among the threads as compute_interactions_with splits them, so that each
+  // thread reads the sums it has just made.
+#pragma omp parallel num_threads(nthreads) reduction(max : vmax2, rel2) if (nthreads > 1)
+  {
+    const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t blk = first; blk < last; ++blk) {
+      const std::size_t end = std::min(n, (blk + 1) << block_shift_);
+      for (std::size_t i = blk << block_shift_; i < end; ++i) {
+        Vec3 f = wall_force_[i] + gravity_mps2 * p.mass_kg[i];
+        Vec3 t = wall_torque_[i];
+        wall_force_[i] = {};
+        wall_torque_[i] = {};
+        // The sums of i's block, then the pairs of other blocks in increasing pair order (system.hpp).
+        f += accum_[i].force_n;
+        t += accum_[i].torque_nm;
+        for (std::uint32_t e = foreign_offset_[i]; e < foreign_offset_[i + 1]; ++e) {
+          const ForceSlot& o = foreign_[foreign_read_[e]];
+          f += o.force_n;
+          t += o.torque_nm;
+        }
+        force_[i] = f;
+        torque_[i] = t;
+        if (!p.kinematic[i]) {
+          p.velocity_mps[i] += damped(f, p.velocity_mps[i], alpha) * (p.inv_mass_per_kg[i] * dt);
+          p.angular_velocity_radps[i] += damped(t, p.angular_velocity_radps[i], alpha) * (p.inv_inertia_per_kgm2[i] * dt);
+          if (keep != 1.0) {
+            p.velocity_mps[i] *= keep;
+            p.angular_velocity_radps[i] *= keep;
+          }
+        }
+        p.position_m[i] += p.velocity_mps[i] * dt;
+        const double v2 = norm2(p.velocity_mps[i]);
+        // NaN propagates as "not <": treat it as infinite.
+        const double v2f = v2 < std::numeric_limits<double>::infinity() ? v2 : std::numeric_limits<double>::infinity();
+        vmax2 = std::max(vmax2, v2f);
+        rel2 = std::max(rel2, v2f * dt * dt / (p.radius_m[i] * p.radius_m[i]));
       }
     }
-    p.position_m[i] += p.velocity_mps[i] * dt;
-    const double v2 = norm2(p.velocity_mps[i]);
-    // NaN propagates as "not <": treat it as infinite.
-    const double v2f = v2 < std::numeric_limits<double>::infinity() ? v2 : std::numeric_limits<double>::infinity();
-    vmax2 = std::max(vmax2, v2f);
-    rel2 = std::max(rel2, v2f * dt * dt / (p.radius_m[i] * p.radius_m[i]));
   }
   // Bound on the largest displacement since the last rebuild (sum of the per-step maxima): cheaper
   // than comparing every position with its value at the rebuild, and never smaller than it.
@@ -442,7 +504,7 @@ bool System::integrate() {
 bool System::step() {
   if (!health_.ok) return false;
   if (dt_s <= 0.0) dt_s = critical_time_step();
-  if (!neighbors_valid_ || pair_.size() != bond_of_.size() || csr_offset_.size() != particles.size() + 1) {
+  if (!neighbors_valid_ || pair_.size() != bond_of_.size() || accum_.size() != particles.size()) {
     rebuild_neighbors();
   } else {
     double wall_disp = 0.0;
@@ -541,7 +603,7 @@ double System::unbalanced_force_ratio() const {
     unbalanced += norm(force_[i]);
     ++np;
   }
-  for (std::size_t k = 0; k < slot_of_.size(); ++k) {
+  for (std::size_t k = 0; k < pair_force_.size(); ++k) {
     const double f = norm(interaction_force_on_i(k));
     if (f > 0.0) {
       contact += f;
@@ -569,7 +631,7 @@ std::vector<std::uint32_t> System::coordination() const {
 
 std::size_t System::active_interaction_count() const {
   std::size_t c = 0;
-  for (std::size_t k = 0; k < slot_of_.size(); ++k)
+  for (std::size_t k = 0; k < pair_force_.size(); ++k)
     if (norm2(interaction_force_on_i(k)) > 0.0 || (bond_of_[k] >= 0 && bonds.engaged[static_cast<std::size_t>(bond_of_[k])])) ++c;
   return c;
 }

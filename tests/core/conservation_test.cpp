@@ -12,16 +12,16 @@
 
 namespace {
 
-dem::System bonded_cluster(double damping) {
+dem::System bonded_cluster(double damping, int side = 4) {
   dem::System s;
   s.threads = 1;
   s.material.local_damping = damping;
   s.material.contact.friction = 0.0;  // Coulomb slip dissipates; test the conservative part
   dem::Rng rng(11, "cluster");
   const double r = 1e-3;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 4; ++k) {
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j)
+      for (int k = 0; k < side; ++k) {
         const auto id = s.particles.add({2 * r * i, 2 * r * j, 2 * r * k}, r * (0.97 + 0.03 * rng.uniform()), 2650);
         s.particles.velocity_mps[id] = {rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)};
         s.particles.angular_velocity_radps[id] = {rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5)};
@@ -37,6 +37,16 @@ dem::Vec3 momentum(const dem::System& s) {
   dem::Vec3 p{};
   for (std::size_t i = 0; i < s.particles.size(); ++i) p += s.particles.velocity_mps[i] * s.particles.mass_kg[i];
   return p;
+}
+
+// Total angular momentum about the origin: sum of m x cross v + I w (leapfrog conserves it exactly
+// when every pair's forces and torques cancel about any point).
+dem::Vec3 angular_momentum(const dem::System& s) {
+  const auto& p = s.particles;
+  dem::Vec3 l{};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    l += dem::cross(p.position_m[i], p.velocity_mps[i] * p.mass_kg[i]) + p.angular_velocity_radps[i] * (1.0 / p.inv_inertia_per_kgm2[i]);
+  return l;
 }
 
 TEST(Conservation, EnergyOfUndampedBondedClusterStaysWithinOnePercent) {
@@ -66,6 +76,31 @@ TEST(Conservation, LinearMomentumIsConservedToRoundOff) {
   s.run(5000);
   const dem::Vec3 p = momentum(s);
   EXPECT_LT(dem::norm(p - p0), 1e-12 * scale);
+}
+
+// 729 particles: three blocks of System's force accumulation (256 particles each), so the pairs
+// across a block face reach their second particle through the cross-block slots. Both momenta stay
+// put to round-off, with two threads, and the state is bit-identical to one thread's.
+TEST(Conservation, MomentaAreConservedAcrossForceBlocksWithTwoThreads) {
+  dem::System one = bonded_cluster(0.0, 9), two = bonded_cluster(0.0, 9);
+  two.threads = 2;
+  const dem::Vec3 p0 = momentum(two), l0 = angular_momentum(two);
+  double scale = 0.0, lscale = 0.0;
+  for (std::size_t i = 0; i < two.particles.size(); ++i) {
+    const double m = two.particles.mass_kg[i];
+    scale += m * dem::norm(two.particles.velocity_mps[i]);
+    lscale += m * dem::norm(dem::cross(two.particles.position_m[i], two.particles.velocity_mps[i])) +
+              dem::norm(two.particles.angular_velocity_radps[i]) / two.particles.inv_inertia_per_kgm2[i];
+  }
+  ASSERT_TRUE(one.run(2000));
+  ASSERT_TRUE(two.run(2000));
+  EXPECT_GT(two.bonds.size(), 1500u);
+  EXPECT_LT(dem::norm(momentum(two) - p0), 1e-12 * scale);
+  EXPECT_LT(dem::norm(angular_momentum(two) - l0), 1e-10 * lscale);
+  for (std::size_t i = 0; i < one.particles.size(); ++i) {
+    ASSERT_EQ(one.particles.position_m[i].x, two.particles.position_m[i].x) << i;
+    ASSERT_EQ(one.particles.angular_velocity_radps[i].z, two.particles.angular_velocity_radps[i].z) << i;
+  }
 }
 
 TEST(Conservation, LocalDampingDissipates) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <numeric>
 #include <string>
 
@@ -145,21 +146,22 @@ TEST(Genesis, CylinderParticlesStayInsideTheMantle) {
 // and thread count, shared by the cases below.
 class Floaters : public ::testing::Test {
  protected:
-  static dem::GenesisOptions options(dem::FloaterPolicy policy, int threads) {
+  static dem::GenesisOptions options(dem::FloaterPolicy policy, int threads, std::uint64_t seed = 1) {
     dem::GenesisOptions o;
+    o.seed = seed;
     o.geometry.width_m = o.geometry.height_m = 0.05;
     o.target_particles = 300;
     o.floaters = policy;
     o.threads = threads;
     return o;
   }
-  static const dem::Packing& packing(dem::FloaterPolicy policy, int threads) {
+  static const dem::Packing& packing(dem::FloaterPolicy policy, int threads, std::uint64_t seed = 1) {
     static const auto table = dem::load_mix_table(dem::bundled_mix_table());
-    static std::map<std::pair<int, int>, dem::Packing> cache;
-    const std::pair<int, int> key{static_cast<int>(policy), threads};
+    static std::map<std::tuple<int, int, std::uint64_t>, dem::Packing> cache;
+    const std::tuple<int, int, std::uint64_t> key{static_cast<int>(policy), threads, seed};
     auto it = cache.find(key);
     if (it == cache.end())
-      it = cache.emplace(key, dem::generate_packing(table.find("Light N").fractions, options(policy, threads))).first;
+      it = cache.emplace(key, dem::generate_packing(table.find("Light N").fractions, options(policy, threads, seed))).first;
     return it->second;
   }
   // Neighbours within the bond gap, by brute force and in the arithmetic of System::install_bonds.
@@ -193,9 +195,15 @@ TEST_F(Floaters, EveryParticleLeftHasItsBondNeighboursAndEveryFloaterIsCounted) 
 }
 
 TEST_F(Floaters, EnlargingKeepsMoreParticlesThanRemovingWithinTheCap) {
-  const dem::Packing& e = packing(dem::FloaterPolicy::Enlarge, 1);
-  const dem::Packing& r = packing(dem::FloaterPolicy::Remove, 1);
-  EXPECT_GT(e.floaters_moved + e.floaters_enlarged, 0u);
+  // The first of seeds 1-5 whose packing has a floater that moving or enlarging fixes (seed 1 has
+  // none in the realisation of genesis v6: all 11 of its floaters are removed under either policy).
+  std::uint64_t seed = 1;
+  while (seed < 5 && packing(dem::FloaterPolicy::Enlarge, 1, seed).floaters_moved +
+                             packing(dem::FloaterPolicy::Enlarge, 1, seed).floaters_enlarged == 0)
+    ++seed;
+  const dem::Packing& e = packing(dem::FloaterPolicy::Enlarge, 1, seed);
+  const dem::Packing& r = packing(dem::FloaterPolicy::Remove, 1, seed);
+  ASSERT_GT(e.floaters_moved + e.floaters_enlarged, 0u) << "no fixable floater in seeds 1-5";
   EXPECT_GT(e.radius_m.size(), r.radius_m.size());
   EXPECT_LT(e.floaters_removed, r.floaters_removed);
   EXPECT_NE(e.key, r.key);  // the policy is part of the cache key

@@ -18,7 +18,8 @@
 
 namespace dem {
 
-/// The force and torque one pair exerted on one of its particles in a step (System's output slots).
+/// A force and a torque on one particle: the sum of its block's pairs in a step, or what one pair
+/// of another block exerted on it (System's force accumulation, below).
 struct ForceSlot {
   Vec3 force_n, torque_nm;
 };
@@ -94,7 +95,7 @@ class System {
   /// the pairs (i < j) of the last step and the force pair k exerted on its particle i (zero when
   /// out of contact). Filled by the force loop anyway, so reading them costs the loop nothing.
   [[nodiscard]] const std::vector<Pair>& interaction_pairs() const { return pair_; }
-  [[nodiscard]] Vec3 interaction_force_on_i(std::size_t k) const { return slot_[slot_of_[k][0]].force_n; }
+  [[nodiscard]] Vec3 interaction_force_on_i(std::size_t k) const { return pair_force_[k]; }
   /// A particle-wall contact at the current positions.
   struct WallContact {
     std::uint32_t wall = 0, particle = 0;
@@ -114,21 +115,34 @@ class System {
   void compute_walls();
   void classify_pairs();
   bool integrate();
+  [[nodiscard]] std::array<std::size_t, 2> thread_blocks(int t, int nt) const;  // [first, last) block of thread t
 
   // Interaction list (pairs within the skin plus every intact bond), sorted by (i, j).
   std::vector<Pair> pair_;
   std::vector<Vec3> shear_force_;   // linear-contact shear history, force on i
   std::vector<std::int32_t> bond_of_;  // bond index or -1
-  // Pair indices (increasing) with an engaged bond, and the rest: refreshed at each rebuild and
-  // after a step in which bonds broke.
+  // Pair indices (increasing within each block) with an engaged bond, and the rest: made at each
+  // rebuild and once the bonds broken since then reach 0.2 % of the engaged list.
   std::vector<std::uint32_t> bonded_pairs_, loose_pairs_;
-  // What each pair did to each of its particles in the last step, in the order integrate() reads
-  // it: particle p's slots are slot_[csr_offset_[p] .. csr_offset_[p + 1]), first the pairs (x, p)
-  // (p the second end: -f and torque_j), then the pairs (p, y) (f and torque_i), each run in
-  // increasing pair order. slot_of_[k] = {slot seen from i, slot seen from j} of pair k.
-  std::vector<ForceSlot> slot_;
-  std::vector<std::array<std::uint32_t, 2>> slot_of_;
-  std::vector<std::uint32_t> csr_offset_;
+  std::size_t stale_bonded_ = 0;  // bonds broken since the lists were made (still in bonded_pairs_)
+  // Force accumulation (issue 13). The particles are cut into fixed blocks of 2^block_shift_
+  // consecutive indices, a size that depends on the particle count only; the pairs whose first end i
+  // lies in block b are stepped together, in a fixed order (the loose pairs, then the engaged bonds,
+  // each in increasing pair order), and add their force and torques straight into accum_ of i and,
+  // when j lies in the same block, of j. A pair whose j lies in another block writes its share into
+  // its own slot of foreign_ (foreign_of_[k]; the slots are in pair order); particle p's slots
+  // are foreign_read_[foreign_offset_[p] .. foreign_offset_[p + 1]) in increasing pair order, and
+  // integrate() adds them after accum_[p]. Every block's sums are in the same order for any thread count, and
+  // the pass writes only cache-resident sums and the cross-block slots.
+  unsigned block_shift_ = 8;
+  std::vector<ForceSlot> accum_;                    // per particle: its block's pairs this step
+  std::vector<ForceSlot> foreign_;                  // per cross-block pair: the share of j
+  std::vector<std::uint32_t> foreign_of_;           // per pair: its slot in foreign_ (cross-block only)
+  std::vector<std::uint32_t> foreign_offset_;       // per particle, n + 1
+  std::vector<std::uint32_t> foreign_read_;         // per particle's run: slots in pair order
+  std::vector<Vec3> pair_force_;                    // per pair: the force on i in the last step
+  std::vector<std::uint32_t> pair_block_begin_;     // per block (+1): first pair with i in it
+  std::vector<std::uint32_t> loose_block_begin_, bonded_block_begin_;  // the same, in the two lists
   std::vector<std::vector<std::uint32_t>> wall_candidates_;
   std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per candidate slot (index by particle)
   std::vector<Vec3> force_, torque_, wall_force_, wall_torque_;
