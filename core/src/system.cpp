@@ -272,7 +272,6 @@ void System::compute_interactions() {
 template <class Model>
 void System::compute_interactions_with(Model& model) {
   const auto& p = particles;
-  const std::size_t m = pair_.size();
   const double dt = dt_s;
   const ContactParams& cp = material.contact;
   const int nthreads = threads_used();
@@ -280,7 +279,6 @@ void System::compute_interactions_with(Model& model) {
   broken.resize(static_cast<std::size_t>(nthreads));
   for (auto& v : broken) v.clear();
   const detail::PairOutputs out{accum_.data(), pair_force_.data(), foreign_.data(), foreign_of_.data(), block_shift_};
-  const std::size_t nblocks = pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1;
   const std::size_t n = p.size();
   auto clear_block = [&](std::size_t blk) {
     std::fill(accum_.begin() + static_cast<std::ptrdiff_t>(blk << block_shift_),

@@ -93,7 +93,7 @@ class System {
 
   /// Read-only view of the interactions for measurement (Love-Weber stress, lab/measurement.hpp):
   /// the pairs (i < j) of the last step and the force pair k exerted on its particle i (zero when
-  /// out of contact). Filled by the force loop anyway, so reading them costs the loop nothing.
+  /// out of contact). Written by the force loop (24 bytes per pair and step), read here for nothing.
   [[nodiscard]] const std::vector<Pair>& interaction_pairs() const { return pair_; }
   [[nodiscard]] Vec3 interaction_force_on_i(std::size_t k) const { return pair_force_[k]; }
   /// A particle-wall contact at the current positions.
