@@ -8,6 +8,9 @@
 # Prints: level threads label genesis_steps test_steps genesis_s test_s wall_s peak_mpa
 set -euo pipefail
 [ $# -eq 2 ] || { echo "usage: $0 BEFORE_BINARY AFTER_BINARY" >&2; exit 2; }
+# libgomp's default spin count, set explicitly so that no run falls back to the passive wait policy
+# that demcal chooses under load (cli/omp_wait.hpp; back-to-back runs raise the load).
+export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-300000}
 echo "start $(date -u +%FT%TZ), load $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores"
 row() {  # label binary resolution threads [extra flags]
   # shellcheck disable=SC2086  # the extra flags are meant to split

@@ -8,6 +8,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 D="$PWD/$build/cli/demcal"
+# libgomp's default spin count, set explicitly: otherwise demcal switches to the passive wait policy
+# when the load is >= 1 (cli/omp_wait.hpp), which back-to-back runs trip, and a 2-thread figure then
+# measures futex wake-ups (coarse second core 0.81x passive against 1.19-1.21x spinning, 18 Dec 2026).
+export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-300000}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "commit $(git rev-parse --short HEAD)$(git diff --quiet || echo ' (modified)'), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), $(date -u +%FT%TZ)"
