@@ -55,4 +55,6 @@ add_library(dem::core ALIAS demcal_core)
 target_include_directories(demcal_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus demcal_warnings)
 # The batch kernels' 4-wide vectors stay inside their files: GCC's note on their ABI does not apply.
-set_source_files_properties(src/parallel_bond_batch.cpp src/contact_batch.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+# Without errno from sqrt, GCC takes a lane vector's four square roots in one instruction (vsqrtpd in
+# the AVX2 clone) instead of four with a branch each; the roots are the same correctly rounded values.
+set_source_files_properties(src/parallel_bond_batch.cpp src/contact_batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-fno-math-errno")

@@ -183,19 +183,14 @@ void System::rebuild_neighbors() {
   for (const Pair& pr : pair_)
     if ((pr[0] ^ pr[1]) >> block_shift_) ++foreign_offset_[pr[1] + 1];
   for (std::size_t i = 0; i < n; ++i) foreign_offset_[i + 1] += foreign_offset_[i];
-  // The slots themselves in pair order (each block writes a run of its own, no line shared
-  // between threads but at the runs' ends); foreign_read_ lists each particle's slots in increasing
-  // pair order.
+  // Each cross-block pair's slot, in the order integrate() reads them: by particle j, and for each j
+  // in increasing pair order (the list is sorted), so that a thread's integrate reads its particles'
+  // slots as one forward stream (those written by the other thread included) rather than scattered.
   foreign_of_.assign(m, 0);
-  foreign_read_.assign(foreign_offset_[n], 0);
   {
     std::vector<std::uint32_t> fill(foreign_offset_.begin(), foreign_offset_.end() - 1);
-    std::uint32_t next = 0;
     for (std::size_t k = 0; k < m; ++k)
-      if ((pair_[k][0] ^ pair_[k][1]) >> block_shift_) {
-        foreign_of_[k] = next;
-        foreign_read_[fill[pair_[k][1]]++] = next++;
-      }
+      if ((pair_[k][0] ^ pair_[k][1]) >> block_shift_) foreign_of_[k] = fill[pair_[k][1]]++;
   }
   foreign_.assign(foreign_offset_[n], {});
   pair_force_.assign(m, {});
@@ -217,8 +212,6 @@ void System::rebuild_neighbors() {
       }
     }
   }
-  force_.assign(n, {});
-  torque_.assign(n, {});
   wall_force_.assign(n, {});
   wall_torque_.assign(n, {});
   wall_point_at_rebuild_.resize(walls.size());
@@ -388,6 +381,10 @@ void System::compute_walls() {
   const double dt = dt_s;
   const double mu = material.wall.friction;
   const double ratio = material.contact.stiffness_ratio;
+  // Only the candidates can carry a wall force (every other entry has been zero since the rebuild),
+  // so only theirs are cleared: they stay readable until the next step (last_force()).
+  for (const auto& cand : wall_candidates_)
+    for (std::uint32_t i : cand) wall_force_[i] = wall_torque_[i] = {};
   for (std::size_t w = 0; w < walls.size(); ++w) {
     Wall& wall = walls[w];
     wall.force_n = {};
@@ -433,35 +430,47 @@ void System::compute_walls() {
   }
 }
 
+// The force and torque on particle i in the last step, in one fixed order: walls and gravity, the
+// sums of i's block, then the pairs of other blocks in increasing pair order (system.hpp). Nothing
+// else keeps them: integrate() and last_force() both take them from here, so they are the same bits.
+inline ForceSlot System::particle_sum(std::size_t i) const {
+  ForceSlot s{wall_force_[i] + gravity_mps2 * particles.mass_kg[i], wall_torque_[i]};
+  s.force_n += accum_[i].force_n;
+  s.torque_nm += accum_[i].torque_nm;
+  for (std::uint32_t e = foreign_offset_[i]; e < foreign_offset_[i + 1]; ++e) {
+    s.force_n += foreign_[e].force_n;
+    s.torque_nm += foreign_[e].torque_nm;
+  }
+  return s;
+}
+
+Vec3 System::last_force(std::size_t i) const { return i < accum_.size() ? particle_sum(i).force_n : Vec3{}; }
+Vec3 System::last_torque(std::size_t i) const { return i < accum_.size() ? particle_sum(i).torque_nm : Vec3{}; }
+
 bool System::integrate() {
   auto& p = particles;
   const std::size_t n = p.size();
   const double dt = dt_s, alpha = material.local_damping;
   const double keep = 1.0 - background_damping_per_step;
-  double vmax2 = 0.0, rel2 = 0.0;  // max |v|^2 and max (|v| dt / R)^2 over the particles
+  double vmax2 = 0.0;  // max |v|^2 over the particles
+  int fast = 0;        // some particle may have moved more than 10 % of its radius (checked below)
+  const double dt2 = dt * dt;
   const int nthreads = threads_used();
   // By force blocks, split among the threads as compute_interactions_with splits them, so that each
   // thread reads the sums it has just made.
-#pragma omp parallel num_threads(nthreads) reduction(max : vmax2, rel2) if (nthreads > 1)
+#pragma omp parallel num_threads(nthreads) reduction(max : vmax2) reduction(| : fast) if (nthreads > 1)
   {
+    // Per-thread running values in registers (a reduction variable's own copy may live in memory,
+    // which put a store-to-load delay into every particle's step).
+    double my_vmax2 = 0.0;
+    int my_fast = 0;
     const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
     for (std::size_t blk = first; blk < last; ++blk) {
       const std::size_t end = std::min(n, (blk + 1) << block_shift_);
       for (std::size_t i = blk << block_shift_; i < end; ++i) {
-        Vec3 f = wall_force_[i] + gravity_mps2 * p.mass_kg[i];
-        Vec3 t = wall_torque_[i];
-        wall_force_[i] = {};
-        wall_torque_[i] = {};
-        // The sums of i's block, then the pairs of other blocks in increasing pair order (system.hpp).
-        f += accum_[i].force_n;
-        t += accum_[i].torque_nm;
-        for (std::uint32_t e = foreign_offset_[i]; e < foreign_offset_[i + 1]; ++e) {
-          const ForceSlot& o = foreign_[foreign_read_[e]];
-          f += o.force_n;
-          t += o.torque_nm;
-        }
-        force_[i] = f;
-        torque_[i] = t;
+        const ForceSlot sum = particle_sum(i);
+        const Vec3& f = sum.force_n;
+        const Vec3& t = sum.torque_nm;
         if (!p.kinematic[i]) {
           p.velocity_mps[i] += damped(f, p.velocity_mps[i], alpha) * (p.inv_mass_per_kg[i] * dt);
           p.angular_velocity_radps[i] += damped(t, p.angular_velocity_radps[i], alpha) * (p.inv_inertia_per_kgm2[i] * dt);
@@ -474,10 +483,13 @@ bool System::integrate() {
         const double v2 = norm2(p.velocity_mps[i]);
         // NaN propagates as "not <": treat it as infinite.
         const double v2f = v2 < std::numeric_limits<double>::infinity() ? v2 : std::numeric_limits<double>::infinity();
-        vmax2 = std::max(vmax2, v2f);
-        rel2 = std::max(rel2, v2f * dt * dt / (p.radius_m[i] * p.radius_m[i]));
+        my_vmax2 = std::max(my_vmax2, v2f);
+        // A division-free screen with a 1 % margin; the exact ratio is taken below when it trips.
+        my_fast |= v2f * dt2 > 0.0099 * (p.radius_m[i] * p.radius_m[i]);
       }
     }
+    vmax2 = std::max(vmax2, my_vmax2);
+    fast |= my_fast;
   }
   // Bound on the largest displacement since the last rebuild (sum of the per-step maxima): cheaper
   // than comparing every position with its value at the rebuild, and never smaller than it.
@@ -488,6 +500,10 @@ bool System::integrate() {
                           "reduce the time-step safety factor or check the micro-parameters"};
     return false;
   }
+  double rel2 = 0.0;  // max (|v| dt / R)^2, only when the screen above tripped
+  if (fast)
+    for (std::size_t i = 0; i < n; ++i)
+      rel2 = std::max(rel2, norm2(p.velocity_mps[i]) * dt * dt / (p.radius_m[i] * p.radius_m[i]));
   if (rel2 > 0.01) {  // some particle moved more than 10 % of its own radius in one step
     std::ostringstream m;
     m << "runaway kinetic energy at step " << steps << ": a particle moved " << std::sqrt(rel2)
@@ -596,9 +612,9 @@ Energies System::energies() const {
 double System::unbalanced_force_ratio() const {
   double unbalanced = 0.0, contact = 0.0;
   std::size_t nc = 0, np = 0;
-  for (std::size_t i = 0; i < force_.size(); ++i) {
+  for (std::size_t i = 0; i < accum_.size(); ++i) {
     if (particles.kinematic[i]) continue;
-    unbalanced += norm(force_[i]);
+    unbalanced += norm(particle_sum(i).force_n);
     ++np;
   }
   for (std::size_t k = 0; k < pair_force_.size(); ++k) {

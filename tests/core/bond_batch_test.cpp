@@ -79,8 +79,8 @@ TEST(BondBatch, EveryCopyOfABondedPairMatchesThePairSteppedAlone) {
     dem::System alone = make_copies(1, m, dt);
     drive(alone, {motion[c]}, n);
     for (std::size_t e = 0; e < 2; ++e) {
-      expect_same(all.last_force()[2 * c + e], alone.last_force()[e], "force", c);
-      expect_same(all.last_torque()[2 * c + e], alone.last_torque()[e], "torque", c);
+      expect_same(all.last_force(2 * c + e), alone.last_force(e), "force", c);
+      expect_same(all.last_torque(2 * c + e), alone.last_torque(e), "torque", c);
     }
     EXPECT_EQ(all.bonds.status[c], alone.bonds.status[0]) << "copy " << c;
   }
@@ -88,7 +88,7 @@ TEST(BondBatch, EveryCopyOfABondedPairMatchesThePairSteppedAlone) {
   const double kn_area = dem::bond::bond_normal_stiffness_per_area(m.bond, kR, kR) *
                          dem::bond::bond_section(m.bond, kR, kR).area_m2;
   const double dn = all.particles.position_m[1].x - 2 * kR;
-  EXPECT_NEAR(all.last_force()[0].x, kn_area * dn, 1e-9 * kn_area * dn);
+  EXPECT_NEAR(all.last_force(0).x, kn_area * dn, 1e-9 * kn_area * dn);
 
   // A fast stretch breaks copy 0 in tension at the step the pair alone breaks, in a group of four.
   dem::System fast_all = make_copies(motion.size(), m, dt);
@@ -131,8 +131,8 @@ TEST(BondBatch, AGroupAroundABrokenBondMatchesThePairsSteppedAlone) {
     dem::System alone = make_copies(1, m, dt);
     drive(alone, {motion[c]}, n);
     for (std::size_t e = 0; e < 2; ++e) {
-      expect_same(all.last_force()[2 * c + e], alone.last_force()[e], "force", c);
-      expect_same(all.last_torque()[2 * c + e], alone.last_torque()[e], "torque", c);
+      expect_same(all.last_force(2 * c + e), alone.last_force(e), "force", c);
+      expect_same(all.last_torque(2 * c + e), alone.last_torque(e), "torque", c);
     }
     EXPECT_EQ(all.bonds.status[c], dem::BondStatus::Intact) << "copy " << c;
   }

@@ -81,8 +81,8 @@ TEST(FlatJoint, InterfaceNormalStiffnessIsKnTimesArea) {
   drive(p, {v, 0, 0}, {}, {}, n);
   const double stretch = v * p.sys.dt_s * n;
   const double expect = p.kn * p.area * stretch;
-  EXPECT_NEAR(p.sys.last_force()[0].x, expect, 1e-9 * expect);
-  EXPECT_NEAR(p.sys.last_force()[1].x, -expect, 1e-9 * expect);
+  EXPECT_NEAR(p.sys.last_force(0).x, expect, 1e-9 * expect);
+  EXPECT_NEAR(p.sys.last_force(1).x, -expect, 1e-9 * expect);
   EXPECT_NEAR(p.sys.energies().bond_strain_j, 0.5 * expect * stretch, 1e-8 * expect * stretch);
 }
 
@@ -92,7 +92,7 @@ TEST(FlatJoint, InterfaceShearStiffnessIsKsTimesArea) {
   const double v = 1e-4;
   drive(p, {0, v, 0}, {}, {}, n);
   const double expect = p.ks * p.area * v * p.sys.dt_s * n;
-  EXPECT_NEAR(p.sys.last_force()[0].y, expect, 1e-6 * expect);
+  EXPECT_NEAR(p.sys.last_force(0).y, expect, 1e-6 * expect);
 }
 
 TEST(FlatJoint, BendingStiffnessIsKnTimesSumOfElementAreaTimesLeverSquared) {
@@ -106,16 +106,16 @@ TEST(FlatJoint, BendingStiffnessIsKnTimesSumOfElementAreaTimesLeverSquared) {
     bend(p, w, n);
     const double theta = w * p.sys.dt_s * n;
     const double expect = bending_stiffness(p, nr, na) * theta;
-    EXPECT_NEAR(p.sys.last_torque()[0].z, expect, 1e-6 * expect) << nr << " x " << na;
-    EXPECT_NEAR(p.sys.last_torque()[1].z, -expect, 1e-6 * expect);
-    EXPECT_NEAR(dem::norm(p.sys.last_force()[0]), 0.0, 1e-9 * expect / kR);
+    EXPECT_NEAR(p.sys.last_torque(0).z, expect, 1e-6 * expect) << nr << " x " << na;
+    EXPECT_NEAR(p.sys.last_torque(1).z, -expect, 1e-6 * expect);
+    EXPECT_NEAR(dem::norm(p.sys.last_force(0)), 0.0, 1e-9 * expect / kR);
   }
   // One central element (N_r = N_alpha = 1) carries no moment: the moment comes from element lever arms.
   dem::MaterialParams m = flat_joint_material();
   m.flat_joint.circumferential_elements = 1;
   Pair p = make_pair(m);
   bend(p, 1.0, 100);
-  EXPECT_EQ(p.sys.last_torque()[0].z, 0.0);
+  EXPECT_EQ(p.sys.last_torque(0).z, 0.0);
 }
 
 TEST(FlatJoint, OutermostTensileElementBreaksFirstAndTheRestKeepsAThirdOfTheMoment) {
@@ -131,7 +131,7 @@ TEST(FlatJoint, OutermostTensileElementBreaksFirstAndTheRestKeepsAThirdOfTheMome
   double before = 0.0;
   int steps = 0;
   while (p.sys.bonds.events.empty() && steps < 100000) {
-    before = p.sys.last_torque()[0].z;
+    before = p.sys.last_torque(0).z;
     bend(p, 1.0, 1);
     steps += 2;
   }
@@ -141,7 +141,7 @@ TEST(FlatJoint, OutermostTensileElementBreaksFirstAndTheRestKeepsAThirdOfTheMome
   EXPECT_EQ(p.sys.bonds.status[0], dem::BondStatus::Intact);  // two elements still bonded
   EXPECT_TRUE(p.sys.bonds.engaged[0]);
   // Before: kn theta (3/2) A_e rho^2; after, the two compressed elements: kn theta 2 A_e (rho/2)^2.
-  const double after = p.sys.last_torque()[0].z;
+  const double after = p.sys.last_torque(0).z;
   EXPECT_GT(before, 0.0);
   EXPECT_NEAR(after / before, 1.0 / 3.0, 0.01);
 }
@@ -154,19 +154,19 @@ TEST(FlatJoint, BrokenInterfaceCarriesNoTensionButResistsRotationUnderCompressio
     Pair p = make_pair(m);
     EXPECT_EQ(p.sys.bonds.status[0], dem::BondStatus::Unbonded);
     drive(p, {1e-4, 0, 0}, {}, {}, 100);  // pulled apart
-    EXPECT_EQ(p.sys.last_force()[0].x, 0.0);
+    EXPECT_EQ(p.sys.last_force(0).x, 0.0);
   }
   Pair p = make_pair(m);
   const int n = 100;
   drive(p, {-1e-3, 0, 0}, {}, {}, n);  // pressed by delta
   const double delta = 1e-3 * p.sys.dt_s * n;
-  EXPECT_NEAR(p.sys.last_force()[0].x, -p.kn * p.area * delta, 1e-6 * p.kn * p.area * delta);
+  EXPECT_NEAR(p.sys.last_force(0).x, -p.kn * p.area * delta, 1e-6 * p.kn * p.area * delta);
   // Rotation small enough that every element stays closed: the interface is as stiff as a bonded one.
   const double w = 0.2 * delta / (p.rfj * p.sys.dt_s * n);
   bend(p, w, n);
   const double theta = w * p.sys.dt_s * n;
   const double kb = bending_stiffness(p, 1, 3);
-  EXPECT_NEAR(p.sys.last_torque()[0].z, kb * theta, 1e-3 * kb * theta);
+  EXPECT_NEAR(p.sys.last_torque(0).z, kb * theta, 1e-3 * kb * theta);
 
   // The parallel bond, broken, leaves a linear contact: the same compression and rotation meet no moment.
   dem::MaterialParams pm;
@@ -190,8 +190,8 @@ TEST(FlatJoint, BrokenInterfaceCarriesNoTensionButResistsRotationUnderCompressio
   s.run(static_cast<std::uint64_t>(n));
   s.particles.angular_velocity_radps = {{}, {}};
   s.step();
-  ASSERT_LT(s.last_force()[0].x, 0.0);  // in compression
-  EXPECT_LT(std::fabs(s.last_torque()[0].z), 1e-9 * kb * theta);
+  ASSERT_LT(s.last_force(0).x, 0.0);  // in compression
+  EXPECT_LT(std::fabs(s.last_torque(0).z), 1e-9 * kb * theta);
 }
 
 TEST(FlatJoint, BrokenInterfaceSlidesAtMuTimesNormalForce) {
@@ -201,13 +201,13 @@ TEST(FlatJoint, BrokenInterfaceSlidesAtMuTimesNormalForce) {
   m.flat_joint.friction = 0.4;
   Pair p = make_pair(m);
   drive(p, {-1e-3, 0, 0}, {}, {}, 100);
-  const double normal = -p.sys.last_force()[0].x;
+  const double normal = -p.sys.last_force(0).x;
   ASSERT_GT(normal, 0.0);
   drive(p, {0, 0.05, 0}, {}, {}, 200);  // slides far beyond the elastic shear limit
   // In the current contact frame (the slide tilts the normal slightly and opens the joint a little).
   const auto& x = p.sys.particles.position_m;
   const Vec3 n = (x[1] - x[0]) * (1.0 / dem::norm(x[1] - x[0]));
-  const Vec3 f = p.sys.last_force()[0];
+  const Vec3 f = p.sys.last_force(0);
   const double fn = -dem::dot(f, n), ft = dem::norm(f + n * fn);
   EXPECT_GT(fn, 0.9 * normal);
   EXPECT_NEAR(ft, 0.4 * fn, 1e-9 * fn);

@@ -52,9 +52,9 @@ TEST(TwoSphere, NormalTensionEqualsKnBarTimesAreaTimesStretch) {
   const double v = 1e-4;
   drive(p, {v, 0, 0}, {}, {}, n);
   const double dn = p.sys.particles.position_m[1].x - 2 * kR;
-  const Vec3 f = p.sys.last_force()[0];
+  const Vec3 f = p.sys.last_force(0);
   EXPECT_NEAR(f.x, p.kn_bar * p.area * dn, kRel * p.kn_bar * p.area * dn);
-  EXPECT_NEAR(p.sys.last_force()[1].x, -f.x, 1e-12 * std::fabs(f.x));  // Newton's third law
+  EXPECT_NEAR(p.sys.last_force(1).x, -f.x, 1e-12 * std::fabs(f.x));  // Newton's third law
 }
 
 TEST(TwoSphere, NormalCompressionAddsTheLinearContact) {
@@ -63,7 +63,7 @@ TEST(TwoSphere, NormalCompressionAddsTheLinearContact) {
   const double overlap = 2 * kR - p.sys.particles.position_m[1].x;
   const double kn = dem::contact::linear_normal_stiffness(p.sys.material.contact, kR, kR);
   const double expected = -(p.kn_bar * p.area + kn) * overlap;
-  EXPECT_NEAR(p.sys.last_force()[0].x, expected, kRel * std::fabs(expected));
+  EXPECT_NEAR(p.sys.last_force(0).x, expected, kRel * std::fabs(expected));
 }
 
 TEST(TwoSphere, ShearForceEqualsKsBarTimesAreaTimesSlip) {
@@ -72,11 +72,11 @@ TEST(TwoSphere, ShearForceEqualsKsBarTimesAreaTimesSlip) {
   const int n = 100;
   drive(p, {0, v, 0}, {}, {}, n);
   const double ds = p.sys.particles.position_m[1].y;
-  const Vec3 f = p.sys.last_force()[0];
+  const Vec3 f = p.sys.last_force(0);
   // n tilts by ds/d; |F_s| is exact, its y component deviates by O((ds/d)^2).
   EXPECT_NEAR(f.y, p.ks_bar * p.area * ds, 1e-6 * p.ks_bar * p.area * ds);
   // Torque on i from the shear force at lever R: T_z = R * F_y.
-  EXPECT_NEAR(p.sys.last_torque()[0].z, kR * f.y, 1e-6 * kR * std::fabs(f.y));
+  EXPECT_NEAR(p.sys.last_torque(0).z, kR * f.y, 1e-6 * kR * std::fabs(f.y));
 }
 
 TEST(TwoSphere, PureBendingMomentEqualsKnBarTimesInertiaTimesAngle) {
@@ -85,10 +85,10 @@ TEST(TwoSphere, PureBendingMomentEqualsKnBarTimesInertiaTimesAngle) {
   const int n = 200;
   drive(p, {}, {0, 0, -0.5 * w}, {0, 0, 0.5 * w}, n);
   const double theta = w * n * p.sys.dt_s;
-  const Vec3 t = p.sys.last_torque()[0];
+  const Vec3 t = p.sys.last_torque(0);
   EXPECT_NEAR(t.z, p.kn_bar * p.inertia * theta, kRel * p.kn_bar * p.inertia * theta);
-  EXPECT_NEAR(p.sys.last_torque()[1].z, -t.z, 1e-12 * t.z);
-  EXPECT_NEAR(p.sys.last_force()[0].y, 0.0, 1e-12 * p.kn_bar * p.area * kR * theta);
+  EXPECT_NEAR(p.sys.last_torque(1).z, -t.z, 1e-12 * t.z);
+  EXPECT_NEAR(p.sys.last_force(0).y, 0.0, 1e-12 * p.kn_bar * p.area * kR * theta);
 }
 
 TEST(TwoSphere, OneEndRotationCouplesBendingAndShear) {
@@ -99,9 +99,9 @@ TEST(TwoSphere, OneEndRotationCouplesBendingAndShear) {
   const double theta = w * n * p.sys.dt_s;
   // j's contact point moves by -R theta along y: F_s on i = -ks_bar A R theta; T_i = M_b + R x F_s.
   const double fs = -p.ks_bar * p.area * kR * theta;
-  EXPECT_NEAR(p.sys.last_force()[0].y, fs, 1e-6 * std::fabs(fs));
+  EXPECT_NEAR(p.sys.last_force(0).y, fs, 1e-6 * std::fabs(fs));
   const double tz = p.kn_bar * p.inertia * theta + kR * fs;
-  EXPECT_NEAR(p.sys.last_torque()[0].z, tz, 1e-6 * std::fabs(tz));
+  EXPECT_NEAR(p.sys.last_torque(0).z, tz, 1e-6 * std::fabs(tz));
 }
 
 TEST(TwoSphere, TwistMomentEqualsKsBarTimesPolarTimesAngle) {
@@ -110,7 +110,7 @@ TEST(TwoSphere, TwistMomentEqualsKsBarTimesPolarTimesAngle) {
   const int n = 200;
   drive(p, {}, {}, {w, 0, 0}, n);
   const double theta = w * n * p.sys.dt_s;
-  EXPECT_NEAR(p.sys.last_torque()[0].x, p.ks_bar * p.polar * theta, kRel * p.ks_bar * p.polar * theta);
+  EXPECT_NEAR(p.sys.last_torque(0).x, p.ks_bar * p.polar * theta, kRel * p.ks_bar * p.polar * theta);
 }
 
 // Steps one at a time until the bond breaks; returns the number of steps.

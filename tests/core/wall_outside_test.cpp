@@ -55,7 +55,7 @@ TEST(WallOutside, OverlapForceEqualsWallStiffnessTimesOverlapAlongTheRadius) {
   dem::System s = one_sphere_and_roller({r * dir, 0.37, r * dir}, {0, 1, 0});
   ASSERT_TRUE(s.step());
   const double kn = s.material.wall.modulus_pa * dem::units::kPi * kR;
-  const Vec3 f = s.last_force()[0];
+  const Vec3 f = s.last_force(0);
   EXPECT_NEAR(f.x, kn * overlap * dir, kRel * kn * overlap);
   EXPECT_NEAR(f.y, 0.0, kRel * kn * overlap);
   EXPECT_NEAR(f.z, kn * overlap * dir, kRel * kn * overlap);
@@ -68,7 +68,7 @@ TEST(WallOutside, OverlapForceEqualsWallStiffnessTimesOverlapAlongTheRadius) {
 TEST(WallOutside, NoForceWhenTheSphereDoesNotTouch) {
   dem::System s = one_sphere_and_roller({kRoller + kR + 1e-6, 0, 0}, {0, 0, 1});
   ASSERT_TRUE(s.step());
-  EXPECT_EQ(s.last_force()[0].x, 0.0);
+  EXPECT_EQ(s.last_force(0).x, 0.0);
   EXPECT_EQ(s.walls[0].contacts, 0u);
 }
 
@@ -83,7 +83,7 @@ TEST(WallOutside, FrictionFollowsTheMovingAxisAndIsLimitedByCoulomb) {
   s.run(2000);  // 0.1 m/s over 2000 steps of ~1.6e-7 s: 32 um, beyond the elastic 0.6 * overlap = 6 um
   const double kn = s.material.wall.modulus_pa * dem::units::kPi * kR;
   // The axis moved along itself, so the overlap is unchanged; friction drags the sphere along +y.
-  const Vec3 f = s.last_force()[0];
+  const Vec3 f = s.last_force(0);
   EXPECT_NEAR(f.x, kn * overlap, 1e-9 * kn * overlap);
   EXPECT_NEAR(f.y, 0.3 * kn * overlap, 1e-9 * kn * overlap);
   EXPECT_NEAR(f.z, 0.0, 1e-9 * kn * overlap);

@@ -85,9 +85,10 @@ class System {
     max_disp_since_rebuild_m_ += dr_m;
     radius_growth_since_rebuild_m_ += dr_m;
   }
-  /// Total force and torque on each particle from the last step (for tests).
-  [[nodiscard]] const std::vector<Vec3>& last_force() const { return force_; }
-  [[nodiscard]] const std::vector<Vec3>& last_torque() const { return torque_; }
+  /// Total force and torque on particle i in the last step (zero before the first): summed again
+  /// from what the step left, in the order the step summed them, so the same bits it used.
+  [[nodiscard]] Vec3 last_force(std::size_t i) const;
+  [[nodiscard]] Vec3 last_torque(std::size_t i) const;
   /// Threads actually used by the parallel loops.
   [[nodiscard]] int threads_used() const;
 
@@ -115,6 +116,7 @@ class System {
   void compute_walls();
   void classify_pairs();
   bool integrate();
+  [[nodiscard]] ForceSlot particle_sum(std::size_t i) const;  // force and torque on i in the last step
   [[nodiscard]] std::array<std::size_t, 2> thread_blocks(int t, int nt) const;  // [first, last) block of thread t
 
   // Interaction list (pairs within the skin plus every intact bond), sorted by (i, j).
@@ -130,22 +132,20 @@ class System {
   // lies in block b are stepped together, in a fixed order (the loose pairs, then the engaged bonds,
   // each in increasing pair order), and add their force and torques straight into accum_ of i and,
   // when j lies in the same block, of j. A pair whose j lies in another block writes its share into
-  // its own slot of foreign_ (foreign_of_[k]; the slots are in pair order); particle p's slots
-  // are foreign_read_[foreign_offset_[p] .. foreign_offset_[p + 1]) in increasing pair order, and
-  // integrate() adds them after accum_[p]. Every block's sums are in the same order for any thread count, and
+  // its own slot of foreign_ (foreign_of_[k]); particle p's slots are foreign_[foreign_offset_[p] ..
+  // foreign_offset_[p + 1]) in increasing pair order, and integrate() adds them after accum_[p]. Every block's sums are in the same order for any thread count, and
   // the pass writes only cache-resident sums and the cross-block slots.
   unsigned block_shift_ = 8;
   std::vector<ForceSlot> accum_;                    // per particle: its block's pairs this step
   std::vector<ForceSlot> foreign_;                  // per cross-block pair: the share of j
   std::vector<std::uint32_t> foreign_of_;           // per pair: its slot in foreign_ (cross-block only)
   std::vector<std::uint32_t> foreign_offset_;       // per particle, n + 1
-  std::vector<std::uint32_t> foreign_read_;         // per particle's run: slots in pair order
   std::vector<Vec3> pair_force_;                    // per pair: the force on i in the last step
   std::vector<std::uint32_t> pair_block_begin_;     // per block (+1): first pair with i in it
   std::vector<std::uint32_t> loose_block_begin_, bonded_block_begin_;  // the same, in the two lists
   std::vector<std::vector<std::uint32_t>> wall_candidates_;
   std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per candidate slot (index by particle)
-  std::vector<Vec3> force_, torque_, wall_force_, wall_torque_;
+  std::vector<Vec3> wall_force_, wall_torque_;  // per particle: the walls' share of the last step
   std::vector<Vec3> wall_point_at_rebuild_;
   std::vector<double> wall_radius_at_rebuild_;
   std::vector<std::vector<BreakEvent>> broken_scratch_;  // per-thread break events of one step

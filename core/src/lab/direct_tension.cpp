@@ -19,7 +19,7 @@ namespace {
 // (those between two particles of the same grip cancel).
 double grip_force_z(const System& s, const std::vector<std::uint32_t>& grip) {
   double f = 0.0;
-  for (auto i : grip) f += s.last_force()[i].z;
+  for (auto i : grip) f += s.last_force(i).z;
   return f;
 }
 
