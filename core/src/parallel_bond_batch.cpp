@@ -26,24 +26,6 @@ static_assert(sizeof(BondState) == 8 * sizeof(double) && offsetof(BondState, she
               offsetof(BondState, bend_moment_nm) == 5 * sizeof(double));
 static_assert(sizeof(BondStrength) == 2 * sizeof(double) && offsetof(BondStrength, cohesion_pa) == sizeof(double));
 
-[[gnu::always_inline]] inline V load4(const double* p) {
-  V v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-[[gnu::always_inline]] inline void store4(double* p, V v) { std::memcpy(p, &v, sizeof v); }
-
-// Rows a, b, c, d (four doubles each) to columns: out[q] = {a[q], b[q], c[q], d[q]} (its own inverse).
-[[gnu::always_inline]] inline void transpose4(V& a, V& b, V& c, V& d) {
-  using I = M;
-  const V t0 = __builtin_shuffle(a, b, I{0, 4, 2, 6}), t1 = __builtin_shuffle(a, b, I{1, 5, 3, 7});
-  const V t2 = __builtin_shuffle(c, d, I{0, 4, 2, 6}), t3 = __builtin_shuffle(c, d, I{1, 5, 3, 7});
-  a = __builtin_shuffle(t0, t2, I{0, 1, 4, 5});
-  b = __builtin_shuffle(t1, t3, I{0, 1, 4, 5});
-  c = __builtin_shuffle(t0, t2, I{2, 3, 6, 7});
-  d = __builtin_shuffle(t1, t3, I{2, 3, 6, 7});
-}
-
 // What a group of four bonds carries into the step: constants, strengths, rest distance and state.
 struct BondLanes {
   V kn_area, ks_area, kn_inertia, ks_polar, inv_area, r_over_i, r_over_j, contact_kn;

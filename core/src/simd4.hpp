@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "dem/system.hpp"
 #include "parallel_bond_batch.hpp"
@@ -45,10 +46,64 @@ inline void scatter(Vec3* a, const Idx& i, const W3& v) {
   for (int l = 0; l < 4; ++l) a[i[l]] = {v.x[l], v.y[l], v.z[l]};
 }
 inline Vec3 lane(const W3& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
-// Each lane's force f and torques on i and j into System's force accumulation, lane by lane.
-inline void add_outputs(const PairOutputs& out, const Idx& k, const Idx& i, const Idx& j, const W3& f, const W3& ti,
-                        const W3& tj) {
-  for (int l = 0; l < 4; ++l) out.add(k[l], i[l], j[l], lane(f, l), lane(ti, l), lane(tj, l));
+
+using V2 = double __attribute__((vector_size(16)));
+[[gnu::always_inline]] inline V load4(const double* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store4(double* p, V v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline V2 load2(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store2(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline V2 low(V v) { return V2{v[0], v[1]}; }
+[[gnu::always_inline]] inline V2 high(V v) { return V2{v[2], v[3]}; }
+
+// Rows a, b, c, d (four doubles each) to columns: out[q] = {a[q], b[q], c[q], d[q]} (its own inverse).
+[[gnu::always_inline]] inline void transpose4(V& a, V& b, V& c, V& d) {
+  const V t0 = __builtin_shuffle(a, b, M{0, 4, 2, 6}), t1 = __builtin_shuffle(a, b, M{1, 5, 3, 7});
+  const V t2 = __builtin_shuffle(c, d, M{0, 4, 2, 6}), t3 = __builtin_shuffle(c, d, M{1, 5, 3, 7});
+  a = __builtin_shuffle(t0, t2, M{0, 1, 4, 5});
+  b = __builtin_shuffle(t1, t3, M{0, 1, 4, 5});
+  c = __builtin_shuffle(t0, t2, M{2, 3, 6, 7});
+  d = __builtin_shuffle(t1, t3, M{2, 3, 6, 7});
+}
+
+// Each lane's force f and torques on i and j into System's force accumulation: PairOutputs::add lane
+// by lane, in lane order, with the same additions (a ForceSlot is six doubles: force, then torque),
+// the lanes' values moved into rows by transposes and added six at a time instead of one by one.
+// For j, a - (-t) is the same IEEE operation as a + t, so -f and tj are subtracted as f and -tj.
+[[gnu::always_inline]] inline void add_outputs(const PairOutputs& out, const Idx& k, const Idx& i, const Idx& j,
+                                               const W3& f, const W3& ti, const W3& tj) {
+  static_assert(sizeof(ForceSlot) == 6 * sizeof(double) && sizeof(Vec3) == 3 * sizeof(double));
+  V a0 = f.x, a1 = f.y, a2 = f.z, a3 = ti.x;    // lane l: {f, ti.x}
+  V b0 = ti.y, b1 = ti.z, b2 = -tj.y, b3 = -tj.z;  // {ti.y, ti.z, -tj.y, -tj.z}
+  V c0 = f.x, c1 = f.y, c2 = f.z, c3 = -tj.x;   // {f, -tj.x}
+  transpose4(a0, a1, a2, a3);
+  transpose4(b0, b1, b2, b3);
+  transpose4(c0, c1, c2, c3);
+  const V a[4] = {a0, a1, a2, a3}, b[4] = {b0, b1, b2, b3}, c[4] = {c0, c1, c2, c3};
+  for (int l = 0; l < 4; ++l) {
+    double* pf = &out.pair_force[k[l]].x;
+    store2(pf, low(a[l]));
+    pf[2] = a[l][2];
+    double* si = &out.accum[i[l]].force_n.x;
+    store4(si, load4(si) + a[l]);
+    store2(si + 4, load2(si + 4) + low(b[l]));
+    if (((i[l] ^ j[l]) >> out.block_shift) == 0) {
+      double* sj = &out.accum[j[l]].force_n.x;
+      store4(sj, load4(sj) - c[l]);
+      store2(sj + 4, load2(sj + 4) - high(b[l]));
+    } else {  // {-f, tj}
+      double* sf = &out.foreign[out.foreign_of[k[l]]].force_n.x;
+      store4(sf, -c[l]);
+      store2(sf + 4, -high(b[l]));
+    }
+  }
 }
 inline void add_nothing(const PairOutputs& out, const Idx& k, const Idx& i, const Idx& j) {
   for (int l = 0; l < 4; ++l) out.add_nothing(k[l], i[l], j[l]);
