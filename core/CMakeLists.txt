@@ -36,6 +36,7 @@ add_library(demcal_core
   src/system.cpp
   src/parallel_bond_batch.cpp
   src/contact_batch.cpp
+  src/integrate_batch.cpp
   src/system_views.cpp
   src/grading.cpp
   src/genesis.cpp
@@ -57,4 +58,4 @@ target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE 
 # The batch kernels' 4-wide vectors stay inside their files: GCC's note on their ABI does not apply.
 # Without errno from sqrt, GCC takes a lane vector's four square roots in one instruction (vsqrtpd in
 # the AVX2 clone) instead of four with a branch each; the roots are the same correctly rounded values.
-set_source_files_properties(src/parallel_bond_batch.cpp src/contact_batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-fno-math-errno")
+set_source_files_properties(src/parallel_bond_batch.cpp src/contact_batch.cpp src/integrate_batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-fno-math-errno")

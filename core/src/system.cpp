@@ -16,21 +16,10 @@
 #include "dem/random.hpp"
 #include "dem/units.hpp"
 #include "contact_batch.hpp"
+#include "integrate_batch.hpp"
 #include "parallel_bond_batch.hpp"
 
 namespace dem {
-namespace {
-
-// Branch-free sign (0 at 0): the damping signs are unpredictable, a branch would mispredict often.
-double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
-
-// Local non-viscous damping, F_d = -alpha |F| sign(v) per component (Cundall 1987; PFC).
-Vec3 damped(const Vec3& f, const Vec3& v, double alpha) {
-  return {f.x - alpha * std::fabs(f.x) * sign(v.x), f.y - alpha * std::fabs(f.y) * sign(v.y),
-          f.z - alpha * std::fabs(f.z) * sign(v.z)};
-}
-
-}  // namespace
 
 int System::threads_used() const { return threads > 0 ? threads : omp_get_max_threads(); }
 
@@ -430,19 +419,14 @@ void System::compute_walls() {
   }
 }
 
-// The force and torque on particle i in the last step, in one fixed order: walls and gravity, the
-// sums of i's block, then the pairs of other blocks in increasing pair order (system.hpp). Nothing
-// else keeps them: integrate() and last_force() both take them from here, so they are the same bits.
-inline ForceSlot System::particle_sum(std::size_t i) const {
-  ForceSlot s{wall_force_[i] + gravity_mps2 * particles.mass_kg[i], wall_torque_[i]};
-  s.force_n += accum_[i].force_n;
-  s.torque_nm += accum_[i].torque_nm;
-  for (std::uint32_t e = foreign_offset_[i]; e < foreign_offset_[i + 1]; ++e) {
-    s.force_n += foreign_[e].force_n;
-    s.torque_nm += foreign_[e].torque_nm;
-  }
-  return s;
+detail::ForceSources System::force_sources() const {
+  return {wall_force_.data(), wall_torque_.data(), particles.mass_kg.data(), accum_.data(), foreign_.data(),
+          foreign_offset_.data(), gravity_mps2};
 }
+
+// The force and torque on particle i in the last step: summed again, in the order the step summed
+// them (integrate_batch.hpp), so the same bits it used; nothing else keeps them.
+ForceSlot System::particle_sum(std::size_t i) const { return detail::particle_sum(force_sources(), i); }
 
 Vec3 System::last_force(std::size_t i) const { return i < accum_.size() ? particle_sum(i).force_n : Vec3{}; }
 Vec3 System::last_torque(std::size_t i) const { return i < accum_.size() ? particle_sum(i).torque_nm : Vec3{}; }
@@ -450,46 +434,24 @@ Vec3 System::last_torque(std::size_t i) const { return i < accum_.size() ? parti
 bool System::integrate() {
   auto& p = particles;
   const std::size_t n = p.size();
-  const double dt = dt_s, alpha = material.local_damping;
-  const double keep = 1.0 - background_damping_per_step;
+  const double dt = dt_s;
+  const detail::IntegrateContext ctx{p.position_m.data(), p.velocity_mps.data(), p.angular_velocity_radps.data(),
+                                     p.radius_m.data(), p.inv_mass_per_kg.data(), p.inv_inertia_per_kgm2.data(),
+                                     p.kinematic.data(), force_sources(), dt, material.local_damping,
+                                     1.0 - background_damping_per_step};
   double vmax2 = 0.0;  // max |v|^2 over the particles
   int fast = 0;        // some particle may have moved more than 10 % of its radius (checked below)
-  const double dt2 = dt * dt;
   const int nthreads = threads_used();
   // By force blocks, split among the threads as compute_interactions_with splits them, so that each
-  // thread reads the sums it has just made.
+  // thread reads the sums it has just made; four particles at a time (integrate_batch.cpp).
 #pragma omp parallel num_threads(nthreads) reduction(max : vmax2) reduction(| : fast) if (nthreads > 1)
   {
-    // Per-thread running values in registers (a reduction variable's own copy may live in memory,
-    // which put a store-to-load delay into every particle's step).
-    double my_vmax2 = 0.0;
-    int my_fast = 0;
+    detail::IntegrateExtremes x;
     const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t blk = first; blk < last; ++blk) {
-      const std::size_t end = std::min(n, (blk + 1) << block_shift_);
-      for (std::size_t i = blk << block_shift_; i < end; ++i) {
-        const ForceSlot sum = particle_sum(i);
-        const Vec3& f = sum.force_n;
-        const Vec3& t = sum.torque_nm;
-        if (!p.kinematic[i]) {
-          p.velocity_mps[i] += damped(f, p.velocity_mps[i], alpha) * (p.inv_mass_per_kg[i] * dt);
-          p.angular_velocity_radps[i] += damped(t, p.angular_velocity_radps[i], alpha) * (p.inv_inertia_per_kgm2[i] * dt);
-          if (keep != 1.0) {
-            p.velocity_mps[i] *= keep;
-            p.angular_velocity_radps[i] *= keep;
-          }
-        }
-        p.position_m[i] += p.velocity_mps[i] * dt;
-        const double v2 = norm2(p.velocity_mps[i]);
-        // NaN propagates as "not <": treat it as infinite.
-        const double v2f = v2 < std::numeric_limits<double>::infinity() ? v2 : std::numeric_limits<double>::infinity();
-        my_vmax2 = std::max(my_vmax2, v2f);
-        // A division-free screen with a 1 % margin; the exact ratio is taken below when it trips.
-        my_fast |= v2f * dt2 > 0.0099 * (p.radius_m[i] * p.radius_m[i]);
-      }
-    }
-    vmax2 = std::max(vmax2, my_vmax2);
-    fast |= my_fast;
+    for (std::size_t blk = first; blk < last; ++blk)
+      detail::advance_particles(ctx, blk << block_shift_, std::min(n, (blk + 1) << block_shift_), x);
+    vmax2 = std::max(vmax2, x.vmax2);
+    fast |= x.fast;
   }
   // Bound on the largest displacement since the last rebuild (sum of the per-step maxima): cheaper
   // than comparing every position with its value at the rebuild, and never smaller than it.

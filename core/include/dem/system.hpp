@@ -17,6 +17,9 @@
 #include "dem/wall.hpp"
 
 namespace dem {
+namespace detail {
+struct ForceSources;  // core/src/integrate_batch.hpp
+}
 
 /// A force and a torque on one particle: the sum of its block's pairs in a step, or what one pair
 /// of another block exerted on it (System's force accumulation, below).
@@ -117,6 +120,7 @@ class System {
   void classify_pairs();
   bool integrate();
   [[nodiscard]] ForceSlot particle_sum(std::size_t i) const;  // force and torque on i in the last step
+  [[nodiscard]] detail::ForceSources force_sources() const;
   [[nodiscard]] std::array<std::size_t, 2> thread_blocks(int t, int nt) const;  // [first, last) block of thread t
 
   // Interaction list (pairs within the skin plus every intact bond), sorted by (i, j).
