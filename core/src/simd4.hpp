@@ -9,7 +9,7 @@
 #include <cstring>
 
 #include "dem/system.hpp"
-#include "parallel_bond_batch.hpp"
+#include "pair_outputs.hpp"
 #include "dem/vec3.hpp"
 
 namespace dem::detail::simd4 {

@@ -230,7 +230,7 @@ double System::max_displacement_since_rebuild() const {
 // particles). The result of a step does not depend on the split, only its speed does; a thread
 // runs the same blocks in compute_interactions_with and integrate, and so reads what it wrote.
 std::array<std::size_t, 2> System::thread_blocks(int t, int nt) const {
-  const std::size_t nblocks = pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1;
+  const std::size_t nblocks = block_count();
   if (nt <= 1) return {0, nblocks};
   const std::size_t m = pair_.size();
   auto cut = [&](int q) -> std::size_t {
@@ -261,10 +261,9 @@ void System::compute_interactions_with(Model& model) {
   broken.resize(static_cast<std::size_t>(nthreads));
   for (auto& v : broken) v.clear();
   const detail::PairOutputs out{accum_.data(), pair_force_.data(), foreign_.data(), foreign_of_.data(), block_shift_};
-  const std::size_t n = p.size();
   auto clear_block = [&](std::size_t blk) {
-    std::fill(accum_.begin() + static_cast<std::ptrdiff_t>(blk << block_shift_),
-              accum_.begin() + static_cast<std::ptrdiff_t>(std::min(n, (blk + 1) << block_shift_)), ForceSlot{});
+    std::fill(accum_.begin() + static_cast<std::ptrdiff_t>(block_begin(blk)),
+              accum_.begin() + static_cast<std::ptrdiff_t>(block_end(blk)), ForceSlot{});
   };
   // One pair of the list, any model (scalar): skipped when neither bonded nor overlapping.
   auto pair_step = [&](std::size_t k, std::vector<BreakEvent>& my_broken) {
@@ -350,7 +349,7 @@ void System::classify_pairs() {
   stale_bonded_ = 0;
   bonded_pairs_.clear();
   loose_pairs_.clear();
-  const std::size_t nblocks = pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1;
+  const std::size_t nblocks = block_count();
   loose_block_begin_.assign(nblocks + 1, 0);
   bonded_block_begin_.assign(nblocks + 1, 0);
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
@@ -449,7 +448,7 @@ bool System::integrate() {
     detail::IntegrateExtremes x;
     const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
     for (std::size_t blk = first; blk < last; ++blk)
-      detail::advance_particles(ctx, blk << block_shift_, std::min(n, (blk + 1) << block_shift_), x);
+      detail::advance_particles(ctx, block_begin(blk), block_end(blk), x);
     vmax2 = std::max(vmax2, x.vmax2);
     fast |= x.fast;
   }

@@ -4,6 +4,7 @@
 /// differences (leapfrog) with local non-viscous damping (Cundall 1987; PFC). Interaction forces are
 /// computed per pair and gathered per particle in a fixed order, so results are bit-identical for
 /// any number of threads.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -122,6 +123,12 @@ class System {
   [[nodiscard]] ForceSlot particle_sum(std::size_t i) const;  // force and torque on i in the last step
   [[nodiscard]] detail::ForceSources force_sources() const;
   [[nodiscard]] std::array<std::size_t, 2> thread_blocks(int t, int nt) const;  // [first, last) block of thread t
+  // The force blocks (below): how many, and the particles [block_begin, block_end) of one.
+  [[nodiscard]] std::size_t block_count() const { return pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1; }
+  [[nodiscard]] std::size_t block_begin(std::size_t blk) const { return blk << block_shift_; }
+  [[nodiscard]] std::size_t block_end(std::size_t blk) const {
+    return std::min(particles.size(), (blk + 1) << block_shift_);
+  }
 
   // Interaction list (pairs within the skin plus every intact bond), sorted by (i, j).
   std::vector<Pair> pair_;
