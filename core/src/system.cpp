@@ -225,25 +225,68 @@ double System::max_displacement_since_rebuild() const {
   return std::sqrt(d2);
 }
 
-// Thread t's run of force blocks: cut where the pair count reaches t / nt of the list, so that the
+// Thread q's run of force blocks starts where the pair count reaches q / nt of the list, so that the
 // runs carry about equal work (blocks of equal particle counts do not: about 53 / 47 at 20,000
-// particles). The result of a step does not depend on the split, only its speed does; a thread
-// runs the same blocks in compute_interactions_with and integrate, and so reads what it wrote.
-std::array<std::size_t, 2> System::thread_blocks(int t, int nt) const {
+// particles); rebalance_threads() then moves the cuts by measured time. The result of a step does not
+// depend on the split, only its speed does; a thread runs the same blocks in compute_interactions_with
+// and integrate, and so reads what it wrote.
+std::size_t System::pair_count_cut(int q, int nt) const {
   const std::size_t nblocks = block_count();
-  if (nt <= 1) return {0, nblocks};
+  if (q <= 0) return 0;
+  if (q >= nt) return nblocks;
   const std::size_t m = pair_.size();
-  auto cut = [&](int q) -> std::size_t {
-    if (q <= 0) return 0;
-    if (q >= nt) return nblocks;
-    const std::size_t target = m * static_cast<std::size_t>(q) / static_cast<std::size_t>(nt);
-    // First block starting at or after the target, or the one before it if that start is nearer.
-    const auto it = std::lower_bound(pair_block_begin_.begin(), pair_block_begin_.end() - 1, target);
-    auto b = static_cast<std::size_t>(it - pair_block_begin_.begin());
-    if (b > 0 && target - pair_block_begin_[b - 1] < (b < nblocks ? pair_block_begin_[b] : m) - target) --b;
-    return b;
-  };
-  return {cut(t), cut(t + 1)};
+  const std::size_t target = m * static_cast<std::size_t>(q) / static_cast<std::size_t>(nt);
+  // First block starting at or after the target, or the one before it if that start is nearer.
+  const auto it = std::lower_bound(pair_block_begin_.begin(), pair_block_begin_.end() - 1, target);
+  auto b = static_cast<std::size_t>(it - pair_block_begin_.begin());
+  if (b > 0 && target - pair_block_begin_[b - 1] < (b < nblocks ? pair_block_begin_[b] : m) - target) --b;
+  return b;
+}
+
+std::array<std::size_t, 2> System::thread_blocks(int t, int nt) const {
+  if (nt <= 1) return {0, block_count()};
+  const auto q = static_cast<std::size_t>(t);
+  if (thread_cut_.size() == static_cast<std::size_t>(nt) + 1 && thread_cut_.back() == block_count())
+    return {thread_cut_[q], thread_cut_[q + 1]};
+  return {pair_count_cut(t, nt), pair_count_cut(t + 1, nt)};
+}
+
+// The cuts for nt threads: kept while the block count and nt stay (rebuilds do not move them),
+// otherwise made from the pair counts.
+void System::prepare_thread_cuts(int nt) {
+  const auto size = static_cast<std::size_t>(nt) + 1;
+  if (thread_cut_.size() != size || thread_cut_.back() != block_count()) {
+    thread_cut_.resize(size);
+    for (int q = 0; q <= nt; ++q) thread_cut_[static_cast<std::size_t>(q)] = pair_count_cut(q, nt);
+    thread_busy_.assign(size - 1, {});
+    balance_steps_ = 0;
+  }
+}
+
+// Every 16 steps, each cut moves one block toward the thread that was busier, when their busy times
+// differ by more than 1.2 of that thread's time per block (the move then narrows the gap): the two
+// vCPUs of this project's VM ran the same 1-thread step 27 % apart (18 December 2026), which an equal
+// split of the work leaves as idle time on the faster one.
+void System::rebalance_threads() {
+  const std::size_t nt = thread_busy_.size();
+  if (nt < 2 || ++balance_steps_ < 16) return;
+  balance_steps_ = 0;
+  for (std::size_t q = 1; q < nt; ++q) {
+    const double ta = thread_busy_[q - 1][0], tb = thread_busy_[q][0];
+    const std::size_t na = thread_cut_[q] - thread_cut_[q - 1], nb = thread_cut_[q + 1] - thread_cut_[q];
+    if (tb > ta && nb > 1 && tb - ta > 1.2 * tb / static_cast<double>(nb)) {
+      ++thread_cut_[q];
+    } else if (ta > tb && na > 1 && ta - tb > 1.2 * ta / static_cast<double>(na)) {
+      --thread_cut_[q];
+    }
+  }
+  for (auto& b : thread_busy_) b = {};
+}
+
+// Seconds thread t spent on its blocks, for rebalance_threads().
+void System::note_busy(int t, double seconds) {
+  const auto q = static_cast<std::size_t>(t);
+  if (q < thread_busy_.size()) thread_busy_[q][0] += seconds;
 }
 
 void System::compute_interactions() {
@@ -304,6 +347,7 @@ void System::compute_interactions_with(Model& model) {
                                        out, dt, time_s, cp};
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
     {
+      const double started = omp_get_wtime();
       std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
       const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
       for (std::size_t blk = first; blk < last; ++blk) {
@@ -315,17 +359,20 @@ void System::compute_interactions_with(Model& model) {
                                             bonded_block_begin_[blk + 1] - bonded_block_begin_[blk], my_broken,
                                             [&](std::uint32_t k) { pair_step(k, my_broken); });
       }
+      note_busy(omp_get_thread_num(), omp_get_wtime() - started);
     }
   } else {
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
     {
       // This thread's break records, looked up once per step rather than once per bonded pair.
+      const double started = omp_get_wtime();
       std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
       const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
       for (std::size_t blk = first; blk < last; ++blk) {
         clear_block(blk);
         for (std::size_t k = pair_block_begin_[blk]; k < pair_block_begin_[blk + 1]; ++k) pair_step(k, my_broken);
       }
+      note_busy(omp_get_thread_num(), omp_get_wtime() - started);
     }
   }
   std::size_t nb = 0;
@@ -445,12 +492,14 @@ bool System::integrate() {
   // thread reads the sums it has just made; four particles at a time (integrate_batch.cpp).
 #pragma omp parallel num_threads(nthreads) reduction(max : vmax2) reduction(| : fast) if (nthreads > 1)
   {
+    const double started = omp_get_wtime();
     detail::IntegrateExtremes x;
     const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
     for (std::size_t blk = first; blk < last; ++blk)
       detail::advance_particles(ctx, block_begin(blk), block_end(blk), x);
     vmax2 = std::max(vmax2, x.vmax2);
     fast |= x.fast;
+    note_busy(omp_get_thread_num(), omp_get_wtime() - started);
   }
   // Bound on the largest displacement since the last rebuild (sum of the per-step maxima): cheaper
   // than comparing every position with its value at the rebuild, and never smaller than it.
@@ -498,9 +547,11 @@ bool System::step() {
       else max_disp_since_rebuild_m_ = moved;
     }
   }
+  prepare_thread_cuts(threads_used());
   compute_interactions();
   compute_walls();
   if (!integrate()) return false;
+  rebalance_threads();
   for (Wall& w : walls) {
     if (w.control == WallControl::Servo && w.loaded_area_m2 > 0.0) {
       const double stress = w.normal_force_n / w.loaded_area_m2;

@@ -123,6 +123,10 @@ class System {
   [[nodiscard]] ForceSlot particle_sum(std::size_t i) const;  // force and torque on i in the last step
   [[nodiscard]] detail::ForceSources force_sources() const;
   [[nodiscard]] std::array<std::size_t, 2> thread_blocks(int t, int nt) const;  // [first, last) block of thread t
+  [[nodiscard]] std::size_t pair_count_cut(int q, int nt) const;
+  void prepare_thread_cuts(int nt);
+  void rebalance_threads();
+  void note_busy(int t, double seconds);
   // The force blocks (below): how many, and the particles [block_begin, block_end) of one.
   [[nodiscard]] std::size_t block_count() const { return pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1; }
   [[nodiscard]] std::size_t block_begin(std::size_t blk) const { return blk << block_shift_; }
@@ -154,6 +158,11 @@ class System {
   std::vector<Vec3> pair_force_;                    // per pair: the force on i in the last step
   std::vector<std::uint32_t> pair_block_begin_;     // per block (+1): first pair with i in it
   std::vector<std::uint32_t> loose_block_begin_, bonded_block_begin_;  // the same, in the two lists
+  // Thread q runs blocks [thread_cut_[q], thread_cut_[q + 1]); the cuts move by measured busy time
+  // (rebalance_threads), which changes the speed of a step, never its result.
+  std::vector<std::size_t> thread_cut_;
+  std::vector<std::array<double, 8>> thread_busy_;  // per thread (a cache line each): seconds, [0] used
+  unsigned balance_steps_ = 0;
   std::vector<std::vector<std::uint32_t>> wall_candidates_;
   std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per candidate slot (index by particle)
   std::vector<Vec3> wall_force_, wall_torque_;  // per particle: the walls' share of the last step
