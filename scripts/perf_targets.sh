@@ -12,22 +12,29 @@ D="$PWD/$build/cli/demcal"
 # when the load is >= 1 (cli/omp_wait.hpp), which back-to-back runs trip, and a 2-thread figure then
 # measures futex wake-ups (coarse second core 0.81x passive against 1.19-1.21x spinning, 18 Dec 2026).
 export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-300000}
+# The two vCPUs of this VM ran the same 1-thread step 27 % apart (18 Dec 2026; `taskset -c 0` vs
+# `-c 1`), so every 1-thread figure is taken on one named vCPU (PIN_CPU, default 0), the step benchmark
+# on both, and the YADE comparison with both codes on the same one.
+export PIN_CPU=${PIN_CPU:-0}
+other_cpu=$(( (PIN_CPU + 1) % $(nproc) ))
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "commit $(git rev-parse --short HEAD)$(git diff --quiet || echo ' (modified)'), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), $(date -u +%FT%TZ)"
-run() {  # resolution threads tag
-  "$D" simulate --mix "Gravel A" --pb-strength-mpa 24.5 --resolution "$1" --threads "$2" --quiet --json > "$work/$3.json"
+run() {  # resolution threads tag (1-thread runs on vCPU PIN_CPU)
+  local pin=(); [ "$2" = 1 ] && pin=(taskset -c "$PIN_CPU")
+  "${pin[@]}" "$D" simulate --mix "Gravel A" --pb-strength-mpa 24.5 --resolution "$1" --threads "$2" --quiet --json > "$work/$3.json"
 }
 run coarse 1 c1
 run coarse 2 c2
 run normal 2 n2
 run normal 1 n1
-"$build/tests/bench_step" --benchmark_filter='Damaged|FlatJoint/1' --benchmark_format=json 2>/dev/null > "$work/bench.json"
+taskset -c "$PIN_CPU" "$build/tests/bench_step" --benchmark_filter='Damaged|FlatJoint/1' --benchmark_format=json 2>/dev/null > "$work/bench.json"
+taskset -c "$other_cpu" "$build/tests/bench_step" --benchmark_filter='Damaged' --benchmark_format=json 2>/dev/null > "$work/bench_other.json"
 DEMCAL_SKIP_BUILD=1 bash scripts/yade_compare.sh 2000 1 2000 > "$work/yade2000.txt" 2>&1 || true
 [ -n "${FULL:-}" ] && { DEMCAL_SKIP_BUILD=1 bash scripts/yade_compare.sh 10000 1 3000 > "$work/yade10000.txt" 2>&1 || true; }
-python3 - "$work" <<'PY'
+python3 - "$work" "$PIN_CPU" "$other_cpu" <<'PY'
 import json, os, re, sys
-w = sys.argv[1]
+w, cpu, other = sys.argv[1], sys.argv[2], sys.argv[3]
 j = {t: json.load(open(f"{w}/{t}.json")) for t in ("c1", "c2", "n1", "n2")}
 def line(what, figure, target, met):
     print(f"{what:<58} {figure:<34} target {target:<14} {'met' if met else 'NOT met'}")
@@ -35,23 +42,23 @@ def test_steps(r): return r["steps"] + r["relax_steps"]
 # Core time per bond-step of the 1-thread normal test phase (contacts, walls and recording included).
 n1 = j["n1"]
 ns = 1e9 * n1["test_seconds"] / (n1["bonds"] * test_steps(n1))
-line(f"normal, 1 thread: core time per bond-step ({n1['particles']} particles)", f"{ns:.1f} ns", "<= 30 ns", ns <= 30)
-b = json.load(open(f"{w}/bench.json"))["benchmarks"]
-for x in b:  # inverted rate counters come out in seconds per item
-    if "ns_per_bond_step" in x:
-        v = 1e9 * x["ns_per_bond_step"]
-        line(f"{x['name']} (1,986 particles, CPU time)", f"{v:.1f} ns per bond-step", "<= 30 ns", v <= 30)
-    elif "ns_per_interaction_step" in x:
-        print(f"{x['name']:<58} {1e9 * x['ns_per_interaction_step']:.1f} ns per interaction-step (wall), for the record")
+line(f"normal, 1 thread on vCPU {cpu}: core time per bond-step ({n1['particles']} particles)", f"{ns:.1f} ns", "<= 30 ns", ns <= 30)
+for f, c in (("bench.json", cpu), ("bench_other.json", other)):
+    for x in json.load(open(f"{w}/{f}"))["benchmarks"]:  # inverted rate counters come out in seconds per item
+        if "ns_per_bond_step" in x:
+            v = 1e9 * x["ns_per_bond_step"]
+            line(f"BM_DamagedSpecimenStep/1 on vCPU {c} (1,986 particles, CPU)", f"{v:.1f} ns per bond-step", "<= 30 ns", v <= 30)
+        elif "ns_per_interaction_step" in x:
+            print(f"{x['name']:<58} {1e9 * x['ns_per_interaction_step']:.1f} ns per interaction-step (wall), for the record")
 for n, f in (("2,000", "yade2000.txt"), ("10,000", "yade10000.txt")):
     p = os.path.join(w, f)
     m = re.search(r"per step on the same packing: demcal (\S+) us, YADE (\S+) us, ratio (\S+)", open(p).read()) if os.path.exists(p) else None
-    if m: line(f"yade_compare {n} particles, 1 thread, per step", f"ratio {m.group(3)} ({m.group(1)} vs {m.group(2)} us)", ">= 10", float(m.group(3)) >= 10)
+    if m: line(f"yade_compare {n} particles, 1 thread (vCPU {cpu}), per step", f"ratio {m.group(3)} ({m.group(1)} vs {m.group(2)} us)", ">= 10", float(m.group(3)) >= 10)
     elif os.path.exists(p): line(f"yade_compare {n} particles", "no result (see the script's output)", ">= 10", False)
 sc = j["n1"]["test_seconds"] / j["n2"]["test_seconds"]
-line("second core, normal test phase (1 / 2 threads)", f"{sc:.2f}x", ">= 1.8x", sc >= 1.8)
+line(f"second core, normal test phase (1 thread on vCPU {cpu} / 2)", f"{sc:.2f}x", ">= 1.8x", sc >= 1.8)
 cc = j["c1"]["test_seconds"] / j["c2"]["test_seconds"]
-line("second core, coarse test phase (1 / 2 threads)", f"{cc:.2f}x", ">= 1.0x", cc >= 1.0)
+line(f"second core, coarse test phase (1 thread on vCPU {cpu} / 2)", f"{cc:.2f}x", ">= 1.0x", cc >= 1.0)
 for lvl, base in (("c2", 16500), ("n2", 9500)):
     g = j[lvl]["genesis_steps"]
     line(f"genesis steps, {j[lvl]['resolution']} (79351d1: {base})", f"{g} ({base / g:.2f}x fewer)", ">= 2x fewer", base / g >= 2)
