@@ -12,10 +12,12 @@
 
 #include "dem/bond/parallel_bond.hpp"
 #include "dem/system.hpp"
+#include "support/same_bits.hpp"
 
 namespace {
 
 using dem::Vec3;
+using demcal::test::expect_same;
 constexpr double kR = 1e-3;      // sphere radius, m
 constexpr double kRho = 2650.0;  // kg/m3
 constexpr double kSpacing = 10 * kR;
@@ -52,12 +54,6 @@ void drive(dem::System& s, const std::vector<Motion>& motion, int n) {
   s.run(static_cast<std::uint64_t>(n));
   for (std::size_t i = 0; i < q.size(); ++i) q.velocity_mps[i] = q.angular_velocity_radps[i] = {};
   s.step();
-}
-
-void expect_same(const Vec3& a, const Vec3& b, const char* what, std::size_t copy) {
-  EXPECT_EQ(a.x, b.x) << what << " x, copy " << copy;
-  EXPECT_EQ(a.y, b.y) << what << " y, copy " << copy;
-  EXPECT_EQ(a.z, b.z) << what << " z, copy " << copy;
 }
 
 TEST(BondBatch, EveryCopyOfABondedPairMatchesThePairSteppedAlone) {

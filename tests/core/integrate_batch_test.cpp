@@ -12,10 +12,12 @@
 #include <vector>
 
 #include "dem/system.hpp"
+#include "support/same_bits.hpp"
 
 namespace {
 
 using dem::Vec3;
+using demcal::test::expect_same;
 constexpr double kR = 1e-3;      // sphere radius, m
 constexpr double kRho = 2650.0;  // kg/m3
 constexpr double kSpacing = 10 * kR;
@@ -52,12 +54,6 @@ void add_pair(dem::System& s, std::size_t c, const Start& st) {
   q.velocity_mps[i] = st.vi, q.velocity_mps[j] = st.vj;
   q.angular_velocity_radps[i] = st.wi, q.angular_velocity_radps[j] = st.wj;
   q.kinematic[i] = q.kinematic[j] = st.kinematic ? 1 : 0;
-}
-
-void expect_same(const Vec3& a, const Vec3& b, const char* what, std::size_t copy) {
-  EXPECT_EQ(a.x, b.x) << what << " x, copy " << copy;
-  EXPECT_EQ(a.y, b.y) << what << " y, copy " << copy;
-  EXPECT_EQ(a.z, b.z) << what << " z, copy " << copy;
 }
 
 TEST(IntegrateBatch, EveryCopyMovesAsThePairSteppedAlone) {
