@@ -474,8 +474,14 @@ detail::ForceSources System::force_sources() const {
 // them (integrate_batch.hpp), so the same bits it used; nothing else keeps them.
 ForceSlot System::particle_sum(std::size_t i) const { return detail::particle_sum(force_sources(), i); }
 
-Vec3 System::last_force(std::size_t i) const { return i < accum_.size() ? particle_sum(i).force_n : Vec3{}; }
-Vec3 System::last_torque(std::size_t i) const { return i < accum_.size() ? particle_sum(i).torque_nm : Vec3{}; }
+// Zero before the first step and for a particle added since the last one (the sums are per the
+// particles of the last step; a particle edit rebuilds them at the next step).
+Vec3 System::last_force(std::size_t i) const {
+  return i < std::min(accum_.size(), particles.size()) ? particle_sum(i).force_n : Vec3{};
+}
+Vec3 System::last_torque(std::size_t i) const {
+  return i < std::min(accum_.size(), particles.size()) ? particle_sum(i).torque_nm : Vec3{};
+}
 
 bool System::integrate() {
   auto& p = particles;
@@ -624,7 +630,7 @@ Energies System::energies() const {
 double System::unbalanced_force_ratio() const {
   double unbalanced = 0.0, contact = 0.0;
   std::size_t nc = 0, np = 0;
-  for (std::size_t i = 0; i < accum_.size(); ++i) {
+  for (std::size_t i = 0; i < std::min(accum_.size(), particles.size()); ++i) {
     if (particles.kinematic[i]) continue;
     unbalanced += norm(particle_sum(i).force_n);
     ++np;
