@@ -13,6 +13,10 @@ endif()
 # No -ffast-math and no -march=native: results must be bit-identical across runs, thread counts
 # and machines of the same kind.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# Nor any contraction of a * b + c into one FMA rounding: GCC contracts by default in C++ wherever the
+# instruction set has FMA (the AVX-512 copies of the step's kernels, core/src/simd_dispatch.hpp, or a
+# user's -march), and the kernels' lanes must round as the scalar code does.
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>)
 
 option(DEMCAL_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
 option(DEMCAL_BUILD_PYTHON "Build the Python module demcal (pybind11, system Python)" ON)

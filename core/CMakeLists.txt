@@ -37,6 +37,7 @@ add_library(demcal_core
   src/parallel_bond_batch.cpp
   src/contact_batch.cpp
   src/integrate_batch.cpp
+  src/simd_level.cpp
   src/system_views.cpp
   src/grading.cpp
   src/genesis.cpp
@@ -57,5 +58,6 @@ target_include_directories(demcal_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
 target_link_libraries(demcal_core PUBLIC demcal_util OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus demcal_warnings)
 # The batch kernels' 4-wide vectors stay inside their files: GCC's note on their ABI does not apply.
 # Without errno from sqrt, GCC takes a lane vector's four square roots in one instruction (vsqrtpd in
-# the AVX2 clone) instead of four with a branch each; the roots are the same correctly rounded values.
+# the AVX2 and AVX-512 copies) instead of four with a branch each; the roots are the same correctly
+# rounded values. (-ffp-contract=off, which the kernels need, is set for every file: CMakeLists.txt.)
 set_source_files_properties(src/parallel_bond_batch.cpp src/contact_batch.cpp src/integrate_batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-fno-math-errno")

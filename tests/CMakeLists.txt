@@ -1,7 +1,7 @@
 include(GoogleTest)
 # Tests that run in seconds (no DEM run beyond a few hundred particles): labelled "fast", the set
 # scripts/ci_sanitize.sh runs (all but the estimator's numerical tests) under AddressSanitizer/UBSan.
-set(DEMCAL_FAST_TESTS core/csv core/h5 core/validation core/two_sphere core/bond_batch core/integrate_batch core/neighbor_list core/plot core/measurement estimator/model
+set(DEMCAL_FAST_TESTS core/csv core/h5 core/validation core/two_sphere core/bond_batch core/integrate_batch core/simd_level core/neighbor_list core/plot core/measurement estimator/model
     estimator/fit estimator/diagnostics estimator/dataset estimator/distributions estimator/descriptors estimator/cli
     calib/search calib/calibrate calib/executor calib/cli cli/bad_inputs_cli core/schema)
 # dem_test(<folder>/<name> LIBS...) builds tests/<folder>/<name>_test.cpp and registers its cases.
@@ -25,6 +25,7 @@ dem_test(core/h5 dem::io)
 dem_test(core/two_sphere dem::core)
 dem_test(core/bond_batch dem::core)
 dem_test(core/integrate_batch dem::core)
+dem_test(core/simd_level dem::core)
 dem_test(core/neighbor_list dem::core)
 dem_test(core/flat_joint dem::core)
 dem_test(core/plot dem::plot PNG::PNG)

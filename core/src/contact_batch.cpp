@@ -5,15 +5,15 @@
 
 #include "dem/units.hpp"
 #include "simd4.hpp"
+#include "simd_dispatch.hpp"
 
 namespace dem::detail {
 using namespace simd4;
 
-// A clone for AVX2 machines beside the baseline one, as step_four_parallel_bonds (no FMA).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void step_four_loose_pairs(const BondBatchContext& c, const std::uint32_t* k4) {
+namespace {
+
+// step_four_loose_pairs at one instruction-set level (simd_dispatch.hpp).
+[[gnu::always_inline]] inline void four_loose_pairs(const BondBatchContext& c, const std::uint32_t* k4) {
   Idx kk, ii, jj;
   for (int l = 0; l < 4; ++l) {
     kk[l] = k4[l];
@@ -51,5 +51,11 @@ void step_four_loose_pairs(const BondBatchContext& c, const std::uint32_t* k4) {
   add_outputs(c.out, kk, ii, jj, f, select(near, add(cross(mul(n, li), f), zero), zero),
               select(near, sub(cross(mul(n, lj), f), zero), zero));
 }
+
+}  // namespace
+
+// At every level, as step_four_parallel_bonds.
+DEMCAL_SIMD_KERNEL(void, step_four_loose_pairs, (const BondBatchContext& c, const std::uint32_t* k4), (c, k4),
+                   four_loose_pairs)
 
 }  // namespace dem::detail

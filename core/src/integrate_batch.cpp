@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "simd4.hpp"
+#include "simd_dispatch.hpp"
 
 namespace dem::detail {
 using namespace simd4;
@@ -73,13 +74,9 @@ template <class T>
   return x * x + y * y + z * z;
 }
 
-}  // namespace
-
-// A clone for AVX2 machines beside the baseline one, as step_four_parallel_bonds (no FMA).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void advance_particles(const IntegrateContext& c, std::size_t begin, std::size_t end, IntegrateExtremes& x) {
+// advance_particles at one instruction-set level (simd_dispatch.hpp).
+[[gnu::always_inline]] inline void advance_four_at_a_time(const IntegrateContext& c, std::size_t begin, std::size_t end,
+                                                          IntegrateExtremes& x) {
   const double dt = c.dt_s;
   const V vdt = all(dt), alpha = all(c.local_damping), keep = all(c.keep), inf = all(std::numeric_limits<double>::infinity());
   const ForceSources& src = c.forces;
@@ -132,5 +129,12 @@ void advance_particles(const IntegrateContext& c, std::size_t begin, std::size_t
   }
   for (; i < end; ++i) advance_particle(c, i, x);
 }
+
+}  // namespace
+
+// At every level, as step_four_parallel_bonds.
+DEMCAL_SIMD_KERNEL(void, advance_particles,
+                   (const IntegrateContext& c, std::size_t begin, std::size_t end, IntegrateExtremes& x),
+                   (c, begin, end, x), advance_four_at_a_time)
 
 }  // namespace dem::detail

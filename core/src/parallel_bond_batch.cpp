@@ -2,6 +2,7 @@
 #include "parallel_bond_batch.hpp"
 
 #include "simd4.hpp"
+#include "simd_dispatch.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -95,15 +96,10 @@ struct BondLanes {
   store4(st + 4, r0), store4(st + 12, r1), store4(st + 20, r2), store4(st + 28, r3);
 }
 
-}  // namespace
-
-// A clone for AVX2 machines (4 lanes per instruction, no FMA: the same roundings) beside the
-// baseline one, chosen when the library loads; builds stay -march independent.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
-                              const std::uint32_t* k4, std::vector<bond::BreakEvent>& broken) {
+// step_four_parallel_bonds at one instruction-set level (simd_dispatch.hpp).
+[[gnu::always_inline]] inline bool four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel& model,
+                                                       bond::BondTable& table, const std::uint32_t* k4,
+                                                       std::vector<bond::BreakEvent>& broken) {
   Idx kk, ii, jj, bb;
   for (int l = 0; l < 4; ++l) {
     const std::uint32_t k = k4[l];
@@ -195,5 +191,14 @@ bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel
   add_outputs(c.out, kk, ii, jj, f, add(cross(mul(n, li), f), mom), sub(cross(mul(n, lj), f), mom));
   return true;
 }
+
+}  // namespace
+
+// Compiled for AVX-512, AVX2 and the baseline, builds staying -march independent (no FMA at any
+// level: the same roundings).
+DEMCAL_SIMD_KERNEL(bool, step_four_parallel_bonds,
+                   (const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
+                    const std::uint32_t* k4, std::vector<bond::BreakEvent>& broken),
+                   (c, model, table, k4, broken), four_parallel_bonds)
 
 }  // namespace dem::detail

@@ -3,7 +3,8 @@
 // ns per interaction-step (interactions = intact bonds + overlapping contacts, as YADE counts them)
 // and ns per particle-step, for 1 and 2 threads, with the parallel bond (BM_BondedSpecimenStep) and
 // the flat joint (BM_FlatJointSpecimenStep, PFC default 1 x 3 elements, same packing). Run: build/tests/bench_step [--benchmark_filter=...]
-// Particle count: DEMCAL_BENCH_PARTICLES (default 2000; 20000 is the normal resolution).
+// Particle count: DEMCAL_BENCH_PARTICLES (default 2000; 20000 is the normal resolution). Kernels'
+// instruction set: DEMCAL_BENCH_SIMD=baseline|avx2|avx512 (default: the CPU's best; dem/simd_level.hpp).
 // BM_DamagedSpecimenStep/1: the issue-13 figure, ns of core (CPU) time per bond-step at 1 thread on a
 // realistic state: platens loading, every 10th bond broken (its pair left as a contact or a gap).
 // Every benchmark steps a fixed window (kWindowSteps iterations) from the same prepared state, so two
@@ -14,10 +15,13 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "dem/genesis.hpp"
 #include "dem/lab/uniaxial.hpp"
 #include "dem/mix.hpp"
+#include "dem/simd_level.hpp"
 
 namespace {
 
@@ -40,6 +44,11 @@ const Fixture& fixture() {
     o.threads = 2;
     f->packing = dem::generate_packing(mix.fractions, o);
     f->density = mix.density_kg_m3;
+    if (const char* l = std::getenv("DEMCAL_BENCH_SIMD")) {
+      const auto level = dem::parse_simd_level(l);
+      if (!level) throw std::invalid_argument(std::string("DEMCAL_BENCH_SIMD: unknown level ") + l);
+      dem::set_simd_level(*level);
+    }
   }
   return *f;
 }
@@ -90,6 +99,7 @@ void BM_DamagedSpecimenStep(benchmark::State& state) {
   std::size_t intact = 0;
   for (std::size_t b = 0; b < s.bonds.size(); ++b) intact += s.bonds.engaged[b];
   state.counters["particles"] = static_cast<double>(s.particles.size());
+  state.counters["simd_level"] = static_cast<double>(dem::simd_level());  // 0 baseline, 1 avx2, 2 avx512
   state.counters["intact_bonds"] = static_cast<double>(intact);
   state.counters["interactions"] = static_cast<double>(s.active_interaction_count());
   state.counters["pairs_in_list"] = static_cast<double>(s.interaction_count());
