@@ -18,18 +18,12 @@ SimdLevel cpu_simd_level() {
   return SimdLevel::baseline;
 }
 
-namespace {
-std::atomic<int>& level_in_use() {
-  static std::atomic<int> level{static_cast<int>(cpu_simd_level())};
-  return level;
-}
-}  // namespace
-
-SimdLevel simd_level() { return static_cast<SimdLevel>(level_in_use().load(std::memory_order_relaxed)); }
+// Set when the library loads (no step runs before main, so no kernel reads it earlier).
+std::atomic<int> detail::simd_level_in_use{static_cast<int>(cpu_simd_level())};
 
 SimdLevel set_simd_level(SimdLevel level) {
   const SimdLevel used = std::min(level, cpu_simd_level());
-  level_in_use().store(static_cast<int>(used), std::memory_order_relaxed);
+  detail::simd_level_in_use.store(static_cast<int>(used), std::memory_order_relaxed);
   return used;
 }
 

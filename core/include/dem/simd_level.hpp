@@ -4,6 +4,7 @@
 /// level performs the same IEEE operations in the same order (no FMA contraction, no reassociation),
 /// so a run's results are bit-identical at every level; a higher one is only faster. The best level
 /// the CPU has is chosen when the library loads; tests and benchmarks may lower it.
+#include <atomic>
 #include <optional>
 #include <string_view>
 
@@ -17,8 +18,14 @@ enum class SimdLevel : int {
 
 /// The best level this CPU runs.
 [[nodiscard]] SimdLevel cpu_simd_level();
+
+namespace detail {
+extern std::atomic<int> simd_level_in_use;  ///< read before every group of four pairs: no call, no guard
+}
 /// The level the kernels use now.
-[[nodiscard]] SimdLevel simd_level();
+[[nodiscard]] inline SimdLevel simd_level() {
+  return static_cast<SimdLevel>(detail::simd_level_in_use.load(std::memory_order_relaxed));
+}
 /// Uses `level` from now on, or the CPU's best where that is lower; returns the level in use. Not
 /// to be called while a step runs on another thread.
 SimdLevel set_simd_level(SimdLevel level);
