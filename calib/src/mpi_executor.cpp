@@ -208,6 +208,9 @@ struct MpiExecutor::Impl {
   std::vector<std::optional<Job>> running;  // per rank (0 unused)
   std::mutex callback_mutex;
   InFlight in_flight;
+  // DEMCAL_MPI_TRACE set: a line on stderr per task sent ("[mpi] sent rank R: task ..."), for tests
+  // that must act while a worker holds a task and for following a job by hand (docs/cluster.md).
+  const bool trace = std::getenv("DEMCAL_MPI_TRACE") != nullptr;
   std::thread dispatcher;
 
   void deliver(int rank, UcsOutcome outcome, std::exception_ptr error = nullptr) {
@@ -250,7 +253,13 @@ struct MpiExecutor::Impl {
           if (idle) break;
         }
       }
-      for (const auto& [r, text] : sends) send_text(text, r, kTagTask);
+      for (const auto& [r, text] : sends) {
+        send_text(text, r, kTagTask);
+        if (trace) {
+          std::lock_guard cb(callback_mutex);
+          std::cerr << "[mpi] sent" << (in_flight.line[static_cast<std::size_t>(r)].data() + 1) << std::flush;
+        }
+      }
       int flag = 0;
       MPI_Status st;
       check(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "iprobe");

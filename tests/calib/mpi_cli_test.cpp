@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -193,19 +194,22 @@ TEST(MpiCli, AWorkerKilledBySignalEndsTheJobAndRankZeroNamesTheLostTask) {
     argv.emplace_back(a);
   const fs::path cwd = fs::current_path();
   fs::current_path(dir);
+  ::setenv("DEMCAL_MPI_TRACE", "1", 1);  // rank 0 says when it has sent rank 1 its task
   const pid_t pid = spawn(dir, argv);
+  ::unsetenv("DEMCAL_MPI_TRACE");
   fs::current_path(cwd);
   pid_t worker = -1;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while ((worker = rank_pid(pid, 1)) < 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_GT(worker, 0) << "rank 1 not found";
-  // Both workers hold a task once the stand-in's first 3 s run is under way.
+  // Rank 1 holds its task (a 3 s stand-in run) from the moment rank 0 has sent it: no guess of how
+  // long the start takes on a loaded machine.
   const std::string err_file = (dir / "bg_stderr.txt").string();
-  while (demcal::test::slurp(err_file).find("calibrating") == std::string::npos &&
+  while (demcal::test::slurp(err_file).find("[mpi] sent rank 1:") == std::string::npos &&
          std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_NE(demcal::test::slurp(err_file).find("[mpi] sent rank 1:"), std::string::npos) << demcal::test::slurp(err_file);
   ::kill(worker, SIGKILL);
   const int status = wait_bounded(pid, 60);
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
