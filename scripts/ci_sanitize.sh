@@ -19,7 +19,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None "${launcher[@]}" \
 # are left to the Release suite to keep CI under 30 minutes: the same code runs here under
 # estimator_cli_test and the fuzz harness. A fast test not built here is not run (ctest -L fast
 # lists only the tests of the binaries that exist).
-tests=(core_csv_test core_h5_test core_validation_test core_two_sphere_test core_integrate_batch_test core_neighbor_list_test core_plot_test core_measurement_test
+tests=(core_csv_test core_h5_test core_validation_test core_two_sphere_test core_integrate_batch_test core_simd_level_test core_neighbor_list_test core_plot_test core_measurement_test
        estimator_cli_test
        calib_search_test calib_calibrate_test calib_executor_test calib_cli_test
        cli_bad_inputs_cli_test fuzz_readers)
