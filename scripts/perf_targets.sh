@@ -13,8 +13,8 @@ D="$PWD/$build/cli/demcal"
 # measures futex wake-ups (coarse second core 0.81x passive against 1.19-1.21x spinning, 18 Dec 2026).
 export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-300000}
 # The two vCPUs of this VM ran the same 1-thread step 27 % apart, and which one is the slower changes
-# within hours (vCPU 1 on 17-18 Dec 2026 until 08:00 UTC, vCPU 0 after: a neighbour on the host
-# core's other hyperthread, presumably). So every 1-thread figure is taken on one named vCPU: PIN_CPU,
+# within minutes to hours (vCPU 1 on 18 Dec 2026 at 06:20 and 08:36 UTC, vCPU 0 at 08:14 and 08:40: a
+# neighbour on the host core's other hyperthread, presumably; no steal time is reported). So every 1-thread figure is taken on one named vCPU: PIN_CPU,
 # by default the faster in a short benchmark probe run first; the step benchmark and the normal
 # 1-thread run on both, the YADE comparison with both codes on the same one.
 work=$(mktemp -d)
