@@ -274,6 +274,12 @@ struct StageRun {
   Eigen::MatrixXd start_jacobian;        // the Newton steps' first Jacobian; empty: prior_jacobian()
   std::optional<std::size_t> reuse;      // index into `all` of an evaluation at the start material with every stage property
 
+  // A stage about to run: nothing evaluated, bounds and memo empty.
+  static StageRun start(const PropertyCalibrationOptions& o, Executor& executor, const StageSpec& stage,
+                        std::size_t stage_index, const dem::MaterialParams& base, std::vector<PropertyEvaluation>& all) {
+    return {o, executor, stage, stage_index, base, all, {}, {}, {}, {}, false, {}, std::nullopt};
+  }
+
   std::size_t n() const { return stage.parameters.size(); }
 
   dem::MaterialParams material_at(const std::vector<double>& y) const {
@@ -660,7 +666,7 @@ PropertyCalibrationResult calibrate_properties(const PropertyCalibrationOptions&
   for (int round = 0; round < kStageRounds; ++round) {
     const std::size_t first = res.stages.size();
     for (const StageSpec& spec : stages) {
-      StageRun run{o, executor, spec, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false, {}, std::nullopt};
+      StageRun run = StageRun::start(o, executor, spec, res.stages.size(), res.material, res.evaluations);
       res.stages.push_back(run.solve());
       res.material = res.evaluations[res.stages.back().best_evaluation].material;
     }
@@ -674,7 +680,7 @@ PropertyCalibrationResult calibrate_properties(const PropertyCalibrationOptions&
   // Jacobian fitted to every evaluation so far (joint_jacobian) and started at the last stage's best.
   if (stages.size() >= 2 && stages_converged && !all_within(res.evaluations[res.stages.back().best_evaluation])) {
     const StageSpec joint = joint_stage(stages);
-    StageRun run{o, executor, joint, res.stages.size(), res.material, res.evaluations, {}, {}, {}, {}, false, {}, std::nullopt};
+    StageRun run = StageRun::start(o, executor, joint, res.stages.size(), res.material, res.evaluations);
     run.start_jacobian = joint_jacobian(res.evaluations, joint);
     const std::size_t last = res.stages.back().best_evaluation;
     if (std::all_of(joint.properties.begin(), joint.properties.end(),
