@@ -70,24 +70,12 @@ std::vector<std::string> ConvergenceOptions::validate() const {
   return e;
 }
 
-std::size_t ConvergenceResult::failed_runs() const {
-  std::size_t n = 0;
-  for (const auto& r : runs) n += r.ok ? 0 : 1;
-  return n;
-}
+std::size_t ConvergenceResult::failed_runs() const { return failed_count(runs); }
 
-bool ConvergenceResult::all_points_usable() const {
-  for (const auto& r : rows)
-    if (!r.stats.usable()) return false;
-  return true;
-}
+bool ConvergenceResult::all_points_usable() const { return all_rows_usable(rows); }
 
 ConvergenceResult run_convergence(const ConvergenceOptions& o, Executor& executor, const RunProgress& progress) {
-  if (const auto problems = o.validate(); !problems.empty()) {
-    std::string m = "convergence:";
-    for (const auto& p : problems) m += "\n  " + p;
-    throw dem::InputError(m);
-  }
+  throw_if_invalid("convergence", o.validate());
   const auto t0 = std::chrono::steady_clock::now();
   ConvergenceResult r;
   r.base = o.base;
@@ -108,9 +96,7 @@ ConvergenceResult run_convergence(const ConvergenceOptions& o, Executor& executo
     ConvergenceRow row;
     row.level = o.levels[i];
     row.nominal_particles = nominal_count(o.levels[i], o.base.genesis.geometry);
-    row.stats = summarize(std::vector<UcsOutcome>(r.runs.begin() + static_cast<std::ptrdiff_t>(i * k),
-                                                  r.runs.begin() + static_cast<std::ptrdiff_t>((i + 1) * k)),
-                          o.base.first_seed);
+    row.stats = summarize(point_runs(r.runs, i, k), o.base.first_seed);
     row.peak_change = i ? rel_change(row.stats.mean_peak_pa, r.rows.back().stats.mean_peak_pa) : std::nan("");
     row.modulus_change =
         i ? rel_change(row.stats.mean_young_modulus_pa, r.rows.back().stats.mean_young_modulus_pa) : std::nan("");

@@ -119,4 +119,21 @@ std::size_t packings_generated(const std::vector<UcsOutcome>& runs) {
   return n;
 }
 
+std::size_t failed_count(const std::vector<UcsOutcome>& runs) {
+  std::size_t n = 0;
+  for (const auto& r : runs) n += r.ok ? 0 : 1;
+  return n;
+}
+
+std::vector<UcsOutcome> point_runs(const std::vector<UcsOutcome>& runs, std::size_t i, std::size_t k) {
+  return {runs.begin() + static_cast<std::ptrdiff_t>(i * k), runs.begin() + static_cast<std::ptrdiff_t>((i + 1) * k)};
+}
+
+void throw_if_invalid(const std::string& study, const std::vector<std::string>& problems) {
+  if (problems.empty()) return;
+  std::string m = study + ":";
+  for (const auto& p : problems) m += "\n  " + p;
+  throw dem::InputError(m);
+}
+
 }  // namespace calib::study

@@ -78,11 +78,7 @@ double level_value(const MicroParameter& p, double initial, int level, double st
   return initial * (1.0 + static_cast<double>(level) * step_fraction);
 }
 
-std::size_t SensitivityResult::failed_runs() const {
-  std::size_t n = 0;
-  for (const auto& r : runs) n += r.ok ? 0 : 1;
-  return n;
-}
+std::size_t SensitivityResult::failed_runs() const { return failed_count(runs); }
 
 bool SensitivityResult::all_points_usable() const {
   if (!initial.usable()) return false;
@@ -92,11 +88,7 @@ bool SensitivityResult::all_points_usable() const {
 }
 
 SensitivityResult run_sensitivity(const SensitivityOptions& o, Executor& executor, const RunProgress& progress) {
-  if (const auto problems = o.validate(); !problems.empty()) {
-    std::string m = "sensitivity:";
-    for (const auto& p : problems) m += "\n  " + p;
-    throw dem::InputError(m);
-  }
+  throw_if_invalid("sensitivity", o.validate());
   const auto t0 = std::chrono::steady_clock::now();
   SensitivityResult r;
   r.base = o.base;
@@ -140,11 +132,11 @@ SensitivityResult run_sensitivity(const SensitivityOptions& o, Executor& executo
   }
   r.runs = run_points(r.tasks, labels, executor, progress);
 
-  auto point_runs = [&](std::size_t first) {
+  auto runs_from = [&](std::size_t first) {
     return std::vector<UcsOutcome>(r.runs.begin() + static_cast<std::ptrdiff_t>(first),
                                    r.runs.begin() + static_cast<std::ptrdiff_t>(first + k));
   };
-  r.initial = summarize(point_runs(0), o.base.first_seed);
+  r.initial = summarize(runs_from(0), o.base.first_seed);
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     SensitivityPoint& pt = r.points[i];
     if (pt.skipped) {
@@ -154,7 +146,7 @@ SensitivityResult run_sensitivity(const SensitivityOptions& o, Executor& executo
               pt.stats.tension_fraction = std::nan("");
       continue;
     }
-    pt.stats = pt.level == 0 ? r.initial : summarize(point_runs(first_run[i]), o.base.first_seed);
+    pt.stats = pt.level == 0 ? r.initial : summarize(runs_from(first_run[i]), o.base.first_seed);
     if (!pt.stats.messages.empty()) pt.note = pt.stats.messages;
     pt.peak_change = change(pt.stats.mean_peak_pa, r.initial.mean_peak_pa);
     pt.strain_change = change(pt.stats.mean_strain_at_peak, r.initial.mean_strain_at_peak);

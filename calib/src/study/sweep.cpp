@@ -47,24 +47,12 @@ std::vector<std::string> SweepOptions::validate() const {
   return e;
 }
 
-std::size_t SweepResult::failed_runs() const {
-  std::size_t n = 0;
-  for (const auto& r : runs) n += r.ok ? 0 : 1;
-  return n;
-}
+std::size_t SweepResult::failed_runs() const { return failed_count(runs); }
 
-bool SweepResult::all_points_usable() const {
-  for (const auto& r : rows)
-    if (!r.stats.usable()) return false;
-  return true;
-}
+bool SweepResult::all_points_usable() const { return all_rows_usable(rows); }
 
 SweepResult run_sweep(const SweepOptions& o, Executor& executor, const RunProgress& progress) {
-  if (const auto problems = o.validate(); !problems.empty()) {
-    std::string m = "sweep:";
-    for (const auto& p : problems) m += "\n  " + p;
-    throw dem::InputError(m);
-  }
+  throw_if_invalid("sweep", o.validate());
   const auto t0 = std::chrono::steady_clock::now();
   SweepResult r;
   r.parameter = &find_parameter(o.parameter);
@@ -77,11 +65,8 @@ SweepResult run_sweep(const SweepOptions& o, Executor& executor, const RunProgre
   }
   r.runs = run_points(r.tasks, labels, executor, progress);
   const std::size_t k = o.base.seeds;
-  for (std::size_t i = 0; i < o.values.size(); ++i) {
-    const std::vector<UcsOutcome> point(r.runs.begin() + static_cast<std::ptrdiff_t>(i * k),
-                                        r.runs.begin() + static_cast<std::ptrdiff_t>((i + 1) * k));
-    r.rows.push_back({o.values[i], summarize(point, o.base.first_seed)});
-  }
+  for (std::size_t i = 0; i < o.values.size(); ++i)
+    r.rows.push_back({o.values[i], summarize(point_runs(r.runs, i, k), o.base.first_seed)});
   r.packings_generated = packings_generated(r.runs);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
