@@ -10,6 +10,8 @@
 #include "dem/simd_level.hpp"
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+/// This build compiles the AVX2 and AVX-512 copies (cpu_simd_level() reports only levels that exist).
+#define DEMCAL_SIMD_LEVELS 1
 /// Defines `ret name params`, running `body args` at the level in use: `params` and `args` are the
 /// parenthesised parameter and argument lists.
 #define DEMCAL_SIMD_KERNEL(ret, name, params, args, body)                                  \

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <atomic>
 
+#include "simd_dispatch.hpp"
+
 namespace dem {
 
 SimdLevel cpu_simd_level() {
-#if defined(__GNUC__) && defined(__x86_64__)
+#ifdef DEMCAL_SIMD_LEVELS
   __builtin_cpu_init();
   // x86-64-v4's AVX-512 subsets (F, BW, CD, DQ, VL) on top of AVX2.
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&

@@ -283,10 +283,10 @@ void System::rebalance_threads() {
   for (auto& b : thread_busy_) b = {};
 }
 
-// Seconds thread t spent on its blocks, for rebalance_threads().
-void System::note_busy(int t, double seconds) {
-  const auto q = static_cast<std::size_t>(t);
-  if (q < thread_busy_.size()) thread_busy_[q][0] += seconds;
+// The calling thread's time on its blocks since `started` (omp_get_wtime), for rebalance_threads().
+void System::note_busy(double started) {
+  const auto q = static_cast<std::size_t>(omp_get_thread_num());
+  if (q < thread_busy_.size()) thread_busy_[q][0] += omp_get_wtime() - started;
 }
 
 void System::compute_interactions() {
@@ -359,7 +359,7 @@ void System::compute_interactions_with(Model& model) {
                                             bonded_block_begin_[blk + 1] - bonded_block_begin_[blk], my_broken,
                                             [&](std::uint32_t k) { pair_step(k, my_broken); });
       }
-      note_busy(omp_get_thread_num(), omp_get_wtime() - started);
+      note_busy(started);
     }
   } else {
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
@@ -372,7 +372,7 @@ void System::compute_interactions_with(Model& model) {
         clear_block(blk);
         for (std::size_t k = pair_block_begin_[blk]; k < pair_block_begin_[blk + 1]; ++k) pair_step(k, my_broken);
       }
-      note_busy(omp_get_thread_num(), omp_get_wtime() - started);
+      note_busy(started);
     }
   }
   std::size_t nb = 0;
@@ -477,10 +477,10 @@ ForceSlot System::particle_sum(std::size_t i) const { return detail::particle_su
 // Zero before the first step and for a particle added since the last one (the sums are per the
 // particles of the last step; a particle edit rebuilds them at the next step).
 Vec3 System::last_force(std::size_t i) const {
-  return i < std::min(accum_.size(), particles.size()) ? particle_sum(i).force_n : Vec3{};
+  return i < summed_count() ? particle_sum(i).force_n : Vec3{};
 }
 Vec3 System::last_torque(std::size_t i) const {
-  return i < std::min(accum_.size(), particles.size()) ? particle_sum(i).torque_nm : Vec3{};
+  return i < summed_count() ? particle_sum(i).torque_nm : Vec3{};
 }
 
 bool System::integrate() {
@@ -505,7 +505,7 @@ bool System::integrate() {
       detail::advance_particles(ctx, block_begin(blk), block_end(blk), x);
     vmax2 = std::max(vmax2, x.vmax2);
     fast |= x.fast;
-    note_busy(omp_get_thread_num(), omp_get_wtime() - started);
+    note_busy(started);
   }
   // Bound on the largest displacement since the last rebuild (sum of the per-step maxima): cheaper
   // than comparing every position with its value at the rebuild, and never smaller than it.
@@ -630,7 +630,7 @@ Energies System::energies() const {
 double System::unbalanced_force_ratio() const {
   double unbalanced = 0.0, contact = 0.0;
   std::size_t nc = 0, np = 0;
-  for (std::size_t i = 0; i < std::min(accum_.size(), particles.size()); ++i) {
+  for (std::size_t i = 0; i < summed_count(); ++i) {
     if (particles.kinematic[i]) continue;
     unbalanced += norm(particle_sum(i).force_n);
     ++np;

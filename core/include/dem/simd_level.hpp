@@ -16,7 +16,8 @@ enum class SimdLevel : int {
   avx512 = 2,    ///< x86-64-v4 without FMA: 4 lanes per instruction, 32 vector registers
 };
 
-/// The best level this CPU runs.
+/// The best level this CPU runs and this build has (baseline only where the build has no other copy:
+/// clang, or another architecture).
 [[nodiscard]] SimdLevel cpu_simd_level();
 
 namespace detail {

@@ -121,12 +121,14 @@ class System {
   void classify_pairs();
   bool integrate();
   [[nodiscard]] ForceSlot particle_sum(std::size_t i) const;  // force and torque on i in the last step
+  // Particles 0 .. summed_count() have sums of the last step (none before the first; an added one not yet).
+  [[nodiscard]] std::size_t summed_count() const { return std::min(accum_.size(), particles.size()); }
   [[nodiscard]] detail::ForceSources force_sources() const;
   [[nodiscard]] std::array<std::size_t, 2> thread_blocks(int t, int nt) const;  // [first, last) block of thread t
   [[nodiscard]] std::size_t pair_count_cut(int q, int nt) const;
   void prepare_thread_cuts(int nt);
   void rebalance_threads();
-  void note_busy(int t, double seconds);
+  void note_busy(double started);  // in a parallel region: this thread busy since `started`
   // The force blocks (below): how many, and the particles [block_begin, block_end) of one.
   [[nodiscard]] std::size_t block_count() const { return pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1; }
   [[nodiscard]] std::size_t block_begin(std::size_t blk) const { return blk << block_shift_; }
