@@ -34,69 +34,49 @@ struct BondLanes {
   W3 fs, mb;
 };
 
-// Four consecutive bonds b .. b + 3 (the usual group: pairs and bonds are both in (i, j) order):
-// contiguous loads transposed in registers, the same values as the lane-by-lane loads.
-[[gnu::always_inline]] inline BondLanes load_consecutive(const bond::ParallelBondModel& model, const bond::BondTable& table, std::uint32_t b) {
+// Any four bonds b0 .. b3: each lane's constants and state as two rows of four doubles, transposed
+// in registers (the same values as lane-by-lane loads; four consecutive bonds are the usual group,
+// as pairs and bonds are both in (i, j) order, and then the rows are contiguous).
+[[gnu::always_inline]] inline BondLanes load_lanes(const bond::ParallelBondModel& model, const bond::BondTable& table,
+                                                   const Idx& bb, bool consecutive) {
   BondLanes o;
-  const double* k = &model.constants[b].kn_area;
-  V r0 = load4(k), r1 = load4(k + 8), r2 = load4(k + 16), r3 = load4(k + 24);
+  const double* k[4];
+  const double* st[4];
+  for (int l = 0; l < 4; ++l) k[l] = &model.constants[bb[l]].kn_area, st[l] = &model.state[bb[l]].normal_force_n;
+  V r0 = load4(k[0]), r1 = load4(k[1]), r2 = load4(k[2]), r3 = load4(k[3]);
   transpose4(r0, r1, r2, r3);
   o.kn_area = r0, o.ks_area = r1, o.kn_inertia = r2, o.ks_polar = r3;
-  r0 = load4(k + 4), r1 = load4(k + 12), r2 = load4(k + 20), r3 = load4(k + 28);
+  r0 = load4(k[0] + 4), r1 = load4(k[1] + 4), r2 = load4(k[2] + 4), r3 = load4(k[3] + 4);
   transpose4(r0, r1, r2, r3);
   o.inv_area = r0, o.r_over_i = r1, o.r_over_j = r2, o.contact_kn = r3;
-  const double* g = &model.strength[b].tensile_pa;
-  const V g0 = load4(g), g1 = load4(g + 4);  // t0 c0 t1 c1 | t2 c2 t3 c3
-  o.tensile = __builtin_shuffle(g0, g1, M{0, 2, 4, 6});
-  o.cohesion = __builtin_shuffle(g0, g1, M{1, 3, 5, 7});
-  o.rest = load4(table.rest_distance_m.data() + b);
-  const double* st = &model.state[b].normal_force_n;
-  r0 = load4(st), r1 = load4(st + 8), r2 = load4(st + 16), r3 = load4(st + 24);
+  const double* g[4];
+  for (int l = 0; l < 4; ++l) g[l] = &model.strength[bb[l]].tensile_pa;
+  const V2 g0 = load2(g[0]), g1 = load2(g[1]), g2 = load2(g[2]), g3 = load2(g[3]);  // {tensile, cohesion}
+  o.tensile = V{g0[0], g1[0], g2[0], g3[0]};
+  o.cohesion = V{g0[1], g1[1], g2[1], g3[1]};
+  o.rest = consecutive ? load4(table.rest_distance_m.data() + bb[0]) : gather(table.rest_distance_m.data(), bb);
+  r0 = load4(st[0]), r1 = load4(st[1]), r2 = load4(st[2]), r3 = load4(st[3]);
   transpose4(r0, r1, r2, r3);  // r0: normal force (recomputed, not read)
   o.fs = {r1, r2, r3};
-  r0 = load4(st + 4), r1 = load4(st + 12), r2 = load4(st + 20), r3 = load4(st + 28);
+  r0 = load4(st[0] + 4), r1 = load4(st[1] + 4), r2 = load4(st[2] + 4), r3 = load4(st[3] + 4);
   transpose4(r0, r1, r2, r3);
   o.mt = r0, o.mb = {r1, r2, r3};
   return o;
 }
 
-// Any four bonds, lane by lane.
-[[gnu::always_inline]] inline BondLanes load_scattered(const bond::ParallelBondModel& model, const bond::BondTable& table, const Idx& bb) {
-  BondLanes o;
-  const auto& k_of = model.constants;
-  auto field = [&](double BondConstants::*m) { return V{k_of[bb[0]].*m, k_of[bb[1]].*m, k_of[bb[2]].*m, k_of[bb[3]].*m}; };
-  o.kn_area = field(&BondConstants::kn_area), o.ks_area = field(&BondConstants::ks_area);
-  o.kn_inertia = field(&BondConstants::kn_inertia), o.ks_polar = field(&BondConstants::ks_polar);
-  o.inv_area = field(&BondConstants::inv_area), o.r_over_i = field(&BondConstants::radius_over_inertia);
-  o.r_over_j = field(&BondConstants::radius_over_polar), o.contact_kn = field(&BondConstants::contact_kn);
-  const auto& sg = model.strength;
-  o.tensile = V{sg[bb[0]].tensile_pa, sg[bb[1]].tensile_pa, sg[bb[2]].tensile_pa, sg[bb[3]].tensile_pa};
-  o.cohesion = V{sg[bb[0]].cohesion_pa, sg[bb[1]].cohesion_pa, sg[bb[2]].cohesion_pa, sg[bb[3]].cohesion_pa};
-  o.rest = gather(table.rest_distance_m.data(), bb);
-  const auto& st = model.state;
-  auto state3 = [&](Vec3 BondState::*m) {
-    return W3{V{(st[bb[0]].*m).x, (st[bb[1]].*m).x, (st[bb[2]].*m).x, (st[bb[3]].*m).x},
-              V{(st[bb[0]].*m).y, (st[bb[1]].*m).y, (st[bb[2]].*m).y, (st[bb[3]].*m).y},
-              V{(st[bb[0]].*m).z, (st[bb[1]].*m).z, (st[bb[2]].*m).z, (st[bb[3]].*m).z}};
-  };
-  o.fs = state3(&BondState::shear_force_n);
-  o.mb = state3(&BondState::bend_moment_nm);
-  o.mt = V{st[bb[0]].twist_moment_nm, st[bb[1]].twist_moment_nm, st[bb[2]].twist_moment_nm, st[bb[3]].twist_moment_nm};
-  return o;
-}
-
-// The new state of four consecutive intact bonds, transposed back and stored as blocks.
-[[gnu::always_inline]] inline void store_consecutive(bond::ParallelBondModel& model, std::uint32_t b, V fnb, const W3& fs, V mt, const W3& mb) {
-  double* st = &model.state[b].normal_force_n;
+// The new state of four intact bonds, transposed back and stored as rows.
+[[gnu::always_inline]] inline void store_lanes(bond::ParallelBondModel& model, const Idx& bb, V fnb, const W3& fs, V mt, const W3& mb) {
+  double* st[4];
+  for (int l = 0; l < 4; ++l) st[l] = &model.state[bb[l]].normal_force_n;
   V r0 = fnb, r1 = fs.x, r2 = fs.y, r3 = fs.z;
   transpose4(r0, r1, r2, r3);
-  store4(st, r0), store4(st + 8, r1), store4(st + 16, r2), store4(st + 24, r3);
+  store4(st[0], r0), store4(st[1], r1), store4(st[2], r2), store4(st[3], r3);
   r0 = mt, r1 = mb.x, r2 = mb.y, r3 = mb.z;
   transpose4(r0, r1, r2, r3);
-  store4(st + 4, r0), store4(st + 12, r1), store4(st + 20, r2), store4(st + 28, r3);
+  store4(st[0] + 4, r0), store4(st[1] + 4, r1), store4(st[2] + 4, r2), store4(st[3] + 4, r3);
 }
 
-// step_four_parallel_bonds at one instruction-set level (simd_dispatch.hpp).
+// One group of four lanes; returns false (touching nothing) when a lane's bond is not engaged.
 [[gnu::always_inline]] inline bool four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel& model,
                                                        bond::BondTable& table, const std::uint32_t* k4,
                                                        std::vector<bond::BreakEvent>& broken) {
@@ -110,10 +90,10 @@ struct BondLanes {
     jj[l] = c.pair[k][1];
     bb[l] = static_cast<std::uint32_t>(b);
   }
-  const W3 xi = gather(c.position_m, ii), xj = gather(c.position_m, jj);
-  const W3 vi = gather(c.velocity_mps, ii), vj = gather(c.velocity_mps, jj);
-  const W3 wi = gather(c.angular_velocity_radps, ii), wj = gather(c.angular_velocity_radps, jj);
-  const V ri = gather(c.radius_m, ii), rj = gather(c.radius_m, jj);
+  W3 xi, xj, vi, vj, wi, wj;
+  V ri, rj;
+  gather_position(c.rows, ii, xi, ri), gather_position(c.rows, jj, xj, rj);
+  gather_motion(c.rows, ii, vi, wi), gather_motion(c.rows, jj, vj, wj);
   const V dt = all(c.dt_s);
   const W3 zero{};
 
@@ -131,9 +111,9 @@ struct BondLanes {
   const W3 spin = sub(wj, wi);
   const V spin_dt = (all(0.5) * dot(add(wi, wj), n)) * dt;
 
-  // The bonds' constants, strengths and state (four consecutive bonds: block loads).
+  // The bonds' constants, strengths and state.
   const bool consecutive = bb[1] == bb[0] + 1 && bb[2] == bb[0] + 2 && bb[3] == bb[0] + 3;
-  const BondLanes bl = consecutive ? load_consecutive(model, table, bb[0]) : load_scattered(model, table, bb);
+  const BondLanes bl = load_lanes(model, table, bb, consecutive);
 
   // contact::linear_contact_force while the bonded pair overlaps (kn cached with the bond)
   const M overlap = gap < all(0.0);
@@ -168,8 +148,8 @@ struct BondLanes {
 
   f = select(intact, add(f, add(mul(n, fnb), fs)), f);
   const W3 mom = select(intact, add(zero, add(mul(n, mt), mb)), zero);
-  if (consecutive && !any(~intact)) {
-    store_consecutive(model, bb[0], fnb, fs, mt, mb);
+  if (!any(~intact)) {
+    store_lanes(model, bb, fnb, fs, mt, mb);
   } else {
     for (int l = 0; l < 4; ++l) {
       bond::BondState& s = model.state[bb[l]];
@@ -192,13 +172,23 @@ struct BondLanes {
   return true;
 }
 
+
+// The groups' loop at one level: its constants stay in registers, one call per run of groups.
+[[gnu::always_inline]] inline std::size_t parallel_bond_groups(const BondBatchContext& c, bond::ParallelBondModel& model,
+                                                               bond::BondTable& table, const std::uint32_t* pairs,
+                                                               std::size_t groups, std::vector<bond::BreakEvent>& broken) {
+  std::size_t g = 0;
+  while (g < groups && four_parallel_bonds(c, model, table, pairs + 4 * g, broken)) ++g;
+  return g;
+}
+
 }  // namespace
 
 // Compiled for AVX-512, AVX2 and the baseline, builds staying -march independent (no FMA at any
 // level: the same roundings).
-DEMCAL_SIMD_KERNEL(bool, step_four_parallel_bonds,
+DEMCAL_SIMD_KERNEL(std::size_t, step_parallel_bond_groups,
                    (const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
-                    const std::uint32_t* k4, std::vector<bond::BreakEvent>& broken),
-                   (c, model, table, k4, broken), four_parallel_bonds)
+                    const std::uint32_t* pairs, std::size_t groups, std::vector<bond::BreakEvent>& broken),
+                   (c, model, table, pairs, groups, broken), parallel_bond_groups)
 
 }  // namespace dem::detail

@@ -19,11 +19,10 @@
 
 namespace dem::detail {
 
-/// What the batch reads and writes besides the bond model: particle state, the per-pair arrays of
+/// What the batch reads and writes besides the bond model: particle rows, the per-pair arrays of
 /// System (indexed by pair), and the step constants.
 struct BondBatchContext {
-  const Vec3 *position_m, *velocity_mps, *angular_velocity_radps;
-  const double* radius_m;
+  const ParticleRow* rows;
   const std::array<std::uint32_t, 2>* pair;
   const std::int32_t* bond_of;
   Vec3* shear_force_n;
@@ -40,19 +39,23 @@ void step_engaged_parallel_bonds(const BondBatchContext& c, bond::ParallelBondMo
                                  const std::uint32_t* pairs, std::size_t count, std::vector<bond::BreakEvent>& broken,
                                  ScalarPair&& scalar_pair);
 
-/// Four lanes; returns false (touching nothing) when a lane's bond is not engaged.
-bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
-                              const std::uint32_t* k4, std::vector<bond::BreakEvent>& broken);
+/// Steps the pairs pairs[0 .. 4 groups) four at a time, up to the first group with a lane whose
+/// bond is not engaged (left untouched); returns the number of groups stepped.
+std::size_t step_parallel_bond_groups(const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
+                                      const std::uint32_t* pairs, std::size_t groups,
+                                      std::vector<bond::BreakEvent>& broken);
 
 template <class ScalarPair>
 void step_engaged_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
                                  const std::uint32_t* pairs, std::size_t count, std::vector<bond::BreakEvent>& broken,
                                  ScalarPair&& scalar_pair) {
-  std::size_t g = 0;
-  for (; g + 4 <= count; g += 4)
-    if (!step_four_parallel_bonds(c, model, table, pairs + g, broken))
-      for (std::size_t l = 0; l < 4; ++l) scalar_pair(pairs[g + l]);
-  for (; g < count; ++g) scalar_pair(pairs[g]);
+  const std::size_t groups = count / 4;
+  for (std::size_t g = 0; g < groups; ++g) {
+    g += step_parallel_bond_groups(c, model, table, pairs + 4 * g, groups - g, broken);
+    if (g < groups)
+      for (std::size_t l = 0; l < 4; ++l) scalar_pair(pairs[4 * g + l]);
+  }
+  for (std::size_t k = 4 * groups; k < count; ++k) scalar_pair(pairs[k]);
 }
 
 }  // namespace dem::detail

@@ -5,6 +5,7 @@
 /// so a lane's result is bit-identical to the scalar one. Private to core/src.
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -71,6 +72,25 @@ using V2 = double __attribute__((vector_size(16)));
   b = __builtin_shuffle(t1, t3, M{0, 1, 4, 5});
   c = __builtin_shuffle(t0, t2, M{2, 3, 6, 7});
   d = __builtin_shuffle(t1, t3, M{2, 3, 6, 7});
+}
+
+// Four particles' position and radius, and their velocity and spin, from their rows (System's
+// ParticleRow: three blocks of four doubles, the last two with an unused fourth).
+static_assert(sizeof(ParticleRow) == 12 * sizeof(double) && offsetof(ParticleRow, radius_m) == 3 * sizeof(double) &&
+              offsetof(ParticleRow, velocity_mps) == 4 * sizeof(double) &&
+              offsetof(ParticleRow, angular_velocity_radps) == 8 * sizeof(double));
+[[gnu::always_inline]] inline void gather_block(const ParticleRow* rows, const Idx& i, std::size_t at, W3& v, V& fourth) {
+  V a = load4(&rows[i[0]].position_m.x + at), b = load4(&rows[i[1]].position_m.x + at);
+  V c = load4(&rows[i[2]].position_m.x + at), d = load4(&rows[i[3]].position_m.x + at);
+  transpose4(a, b, c, d);
+  v = {a, b, c};
+  fourth = d;
+}
+[[gnu::always_inline]] inline void gather_position(const ParticleRow* rows, const Idx& i, W3& x, V& r) { gather_block(rows, i, 0, x, r); }
+[[gnu::always_inline]] inline void gather_motion(const ParticleRow* rows, const Idx& i, W3& v, W3& w) {
+  V unused;
+  gather_block(rows, i, 4, v, unused);
+  gather_block(rows, i, 8, w, unused);
 }
 
 // Each lane's force f and torques on i and j into System's force accumulation: PairOutputs::add lane
