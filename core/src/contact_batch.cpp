@@ -54,6 +54,7 @@ namespace {
 }
 
 // The groups' loop at one level (simd_dispatch.hpp).
+template <SimdLevel>
 [[gnu::always_inline]] inline void loose_pair_groups(const BondBatchContext& c, const std::uint32_t* pairs, std::size_t groups) {
   for (std::size_t g = 0; g < groups; ++g) four_loose_pairs(c, pairs + 4 * g);
 }

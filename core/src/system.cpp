@@ -341,7 +341,8 @@ void System::compute_interactions_with(Model& model) {
   // each thread steps the run of blocks that it then integrates (thread_blocks).
   if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
     // The block's pairs without an engaged bond (contact_batch.cpp), then its engaged parallel bonds
-    // (parallel_bond_batch.cpp), four at a time: the same operations per pair as pair_step.
+    // (parallel_bond_batch.cpp), four or eight at a time: the same operations per pair as pair_step.
+    // Each thread first copies its blocks' particles into rows_ (the kernels' inputs side by side).
     rows_.resize(p.size());
     const detail::BondBatchContext ctx{rows_.data(), pair_.data(), bond_of_.data(), shear_force_.data(), out, dt, time_s, cp};
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
