@@ -66,7 +66,7 @@ struct BondLanes {
 // Eight bonds as two groups of four.
 [[gnu::always_inline]] inline void load_lanes(const bond::ParallelBondModel& model, const bond::BondTable& table,
                                               const std::uint32_t* bb, BondLanes<V8>& o) {
-  BondLanes<V> a, b;
+  BondLanes<V> a{}, b{};
   load_lanes(model, table, bb, a), load_lanes(model, table, bb + 4, b);
   o = {cat(a.kn_area, b.kn_area),   cat(a.ks_area, b.ks_area),   cat(a.kn_inertia, b.kn_inertia),
        cat(a.ks_polar, b.ks_polar), cat(a.inv_area, b.inv_area), cat(a.r_over_i, b.r_over_i),
@@ -133,7 +133,7 @@ template <class T>
   const T spin_dt = (half * dot(add(wi, wj), n)) * dt;
 
   // The bonds' constants, strengths and state.
-  BondLanes<T> bl;
+  BondLanes<T> bl{};
   load_lanes(model, table, bb, bl);
 
   // contact::linear_contact_force while the bonded pair overlaps (kn cached with the bond)
