@@ -22,7 +22,7 @@ namespace {
   }
   W3 xi, xj;
   V ri, rj;
-  gather_position(c.rows, ii, xi, ri), gather_position(c.rows, jj, xj, rj);
+  gather_position(c, ii, xi, ri), gather_position(c, jj, xj, rj);
   const W3 zero{};
   const W3 d = sub(xj, xi);
   const V d2 = dot(d, d);
@@ -34,7 +34,7 @@ namespace {
     return;
   }
   W3 vi, vj, wi, wj;
-  gather_motion(c.rows, ii, vi, wi), gather_motion(c.rows, jj, vj, wj);
+  gather_motion(c, ii, vi, wi), gather_motion(c, jj, vj, wj);
   const V dt = all(c.dt_s);
 
   // contact::pair_geometry

@@ -113,8 +113,8 @@ template <class T>
   }
   W3T<T> xi, xj, vi, vj, wi, wj;
   T ri, rj;
-  gather_position(c.rows, ii, xi, ri), gather_position(c.rows, jj, xj, rj);
-  gather_motion(c.rows, ii, vi, wi), gather_motion(c.rows, jj, vj, wj);
+  gather_position(c, ii, xi, ri), gather_position(c, jj, xj, rj);
+  gather_motion(c, ii, vi, wi), gather_motion(c, jj, vj, wj);
   const T dt = splat<T>(c.dt_s), half = splat<T>(0.5), zero_t = splat<T>(0.0);
   const W3T<T> zero{};
 

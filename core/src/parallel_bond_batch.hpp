@@ -19,10 +19,11 @@
 
 namespace dem::detail {
 
-/// What the batch reads and writes besides the bond model: particle rows, the per-pair arrays of
+/// What the batch reads and writes besides the bond model: particle state, the per-pair arrays of
 /// System (indexed by pair), and the step constants.
 struct BondBatchContext {
-  const ParticleRow* rows;
+  const Vec3 *position_m, *velocity_mps, *angular_velocity_radps;
+  const double* radius_m;
   const std::array<std::uint32_t, 2>* pair;
   const std::int32_t* bond_of;
   Vec3* shear_force_n;

@@ -152,33 +152,27 @@ using V2 = double __attribute__((vector_size(16)));
   d = __builtin_shuffle(t1, t3, M{2, 3, 6, 7});
 }
 
-// Four particles' position and radius, and their velocity and spin, from their rows (System's
-// ParticleRow: three blocks of four doubles, the last two with an unused fourth).
-static_assert(sizeof(ParticleRow) == 12 * sizeof(double) && offsetof(ParticleRow, radius_m) == 3 * sizeof(double) &&
-              offsetof(ParticleRow, velocity_mps) == 4 * sizeof(double) &&
-              offsetof(ParticleRow, angular_velocity_radps) == 8 * sizeof(double));
-[[gnu::always_inline]] inline void gather_block(const ParticleRow* rows, const std::uint32_t* i, std::size_t at, W3& v, V& fourth) {
-  V a = load4(&rows[i[0]].position_m.x + at), b = load4(&rows[i[1]].position_m.x + at);
-  V c = load4(&rows[i[2]].position_m.x + at), d = load4(&rows[i[3]].position_m.x + at);
-  transpose4(a, b, c, d);
-  v = {a, b, c};
-  fourth = d;
+// Four or eight particles' position and radius, and their velocity and spin, from the particle
+// arrays of `p` (BondBatchContext).
+template <class P>
+[[gnu::always_inline]] inline void gather_position(const P& p, const std::uint32_t* i, W3& x, V& r) {
+  x = gather(p.position_m, i), r = gather(p.radius_m, i);
 }
-[[gnu::always_inline]] inline void gather_position(const ParticleRow* rows, const std::uint32_t* i, W3& x, V& r) { gather_block(rows, i, 0, x, r); }
-[[gnu::always_inline]] inline void gather_motion(const ParticleRow* rows, const std::uint32_t* i, W3& v, W3& w) {
-  V unused;
-  gather_block(rows, i, 4, v, unused);
-  gather_block(rows, i, 8, w, unused);
+template <class P>
+[[gnu::always_inline]] inline void gather_motion(const P& p, const std::uint32_t* i, W3& v, W3& w) {
+  v = gather(p.velocity_mps, i), w = gather(p.angular_velocity_radps, i);
 }
-[[gnu::always_inline]] inline void gather_position(const ParticleRow* rows, const std::uint32_t* i, W3x8& x, V8& r) {
+template <class P>
+[[gnu::always_inline]] inline void gather_position(const P& p, const std::uint32_t* i, W3x8& x, V8& r) {
   W3 x0, x1;
   V r0, r1;
-  gather_position(rows, i, x0, r0), gather_position(rows, i + 4, x1, r1);
+  gather_position(p, i, x0, r0), gather_position(p, i + 4, x1, r1);
   x = cat(x0, x1), r = cat(r0, r1);
 }
-[[gnu::always_inline]] inline void gather_motion(const ParticleRow* rows, const std::uint32_t* i, W3x8& v, W3x8& w) {
+template <class P>
+[[gnu::always_inline]] inline void gather_motion(const P& p, const std::uint32_t* i, W3x8& v, W3x8& w) {
   W3 v0, v1, w0, w1;
-  gather_motion(rows, i, v0, w0), gather_motion(rows, i + 4, v1, w1);
+  gather_motion(p, i, v0, w0), gather_motion(p, i + 4, v1, w1);
   v = cat(v0, v1), w = cat(w0, w1);
 }
 

@@ -342,17 +342,14 @@ void System::compute_interactions_with(Model& model) {
   if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
     // The block's pairs without an engaged bond (contact_batch.cpp), then its engaged parallel bonds
     // (parallel_bond_batch.cpp), four or eight at a time: the same operations per pair as pair_step.
-    // Each thread first copies its blocks' particles into rows_ (the kernels' inputs side by side).
-    rows_.resize(p.size());
-    const detail::BondBatchContext ctx{rows_.data(), pair_.data(), bond_of_.data(), shear_force_.data(), out, dt, time_s, cp};
+    const detail::BondBatchContext ctx{p.position_m.data(), p.velocity_mps.data(), p.angular_velocity_radps.data(),
+                                       p.radius_m.data(), pair_.data(), bond_of_.data(), shear_force_.data(),
+                                       out, dt, time_s, cp};
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
     {
       const double started = omp_get_wtime();
       std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
       const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
-      for (std::size_t i = block_begin(first); i < block_begin(last) && i < p.size(); ++i)
-        rows_[i] = {p.position_m[i], p.radius_m[i], p.velocity_mps[i], 0.0, p.angular_velocity_radps[i], 0.0};
-#pragma omp barrier
       for (std::size_t blk = first; blk < last; ++blk) {
         clear_block(blk);
         detail::step_loose_pairs(ctx, loose_pairs_.data() + loose_block_begin_[blk],

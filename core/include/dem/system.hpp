@@ -28,17 +28,6 @@ struct ForceSlot {
   Vec3 force_n, torque_nm;
 };
 
-/// One particle's inputs to the batch pair kernels side by side, copied at the start of each step
-/// (issue 13): a group's four i and four j rows load as blocks of four doubles instead of lane by lane.
-struct alignas(32) ParticleRow {
-  Vec3 position_m;
-  double radius_m;
-  Vec3 velocity_mps;
-  double unused0;
-  Vec3 angular_velocity_radps;
-  double unused1;
-};
-
 struct Energies {
   double kinetic_j = 0.0;        ///< translational + rotational
   double contact_strain_j = 0.0; ///< linear contacts (normal + shear springs)
@@ -149,7 +138,6 @@ class System {
 
   // Interaction list (pairs within the skin plus every intact bond), sorted by (i, j).
   std::vector<Pair> pair_;
-  std::vector<ParticleRow> rows_;   // per particle: this step's copy for the batch kernels
   std::vector<Vec3> shear_force_;   // linear-contact shear history, force on i
   std::vector<std::int32_t> bond_of_;  // bond index or -1
   // Pair indices (increasing within each block) with an engaged bond, and the rest: made at each
