@@ -12,7 +12,7 @@ using namespace simd4;
 
 namespace {
 
-// Four pairs of the list.
+// step_four_loose_pairs at one instruction-set level (simd_dispatch.hpp).
 [[gnu::always_inline]] inline void four_loose_pairs(const BondBatchContext& c, const std::uint32_t* k4) {
   Idx kk, ii, jj;
   for (int l = 0; l < 4; ++l) {
@@ -20,9 +20,8 @@ namespace {
     ii[l] = c.pair[k4[l]][0];
     jj[l] = c.pair[k4[l]][1];
   }
-  W3 xi, xj;
-  V ri, rj;
-  gather_position(c, ii, xi, ri), gather_position(c, jj, xj, rj);
+  const W3 xi = gather(c.position_m, ii), xj = gather(c.position_m, jj);
+  const V ri = gather(c.radius_m, ii), rj = gather(c.radius_m, jj);
   const W3 zero{};
   const W3 d = sub(xj, xi);
   const V d2 = dot(d, d);
@@ -33,8 +32,8 @@ namespace {
     add_nothing(c.out, kk, ii, jj);
     return;
   }
-  W3 vi, vj, wi, wj;
-  gather_motion(c, ii, vi, wi), gather_motion(c, jj, vj, wj);
+  const W3 vi = gather(c.velocity_mps, ii), vj = gather(c.velocity_mps, jj);
+  const W3 wi = gather(c.angular_velocity_radps, ii), wj = gather(c.angular_velocity_radps, jj);
   const V dt = all(c.dt_s);
 
   // contact::pair_geometry
@@ -53,16 +52,10 @@ namespace {
               select(near, sub(cross(mul(n, lj), f), zero), zero));
 }
 
-// The groups' loop at one level (simd_dispatch.hpp).
-template <SimdLevel>
-[[gnu::always_inline]] inline void loose_pair_groups(const BondBatchContext& c, const std::uint32_t* pairs, std::size_t groups) {
-  for (std::size_t g = 0; g < groups; ++g) four_loose_pairs(c, pairs + 4 * g);
-}
-
 }  // namespace
 
-// At every level, as step_parallel_bond_groups.
-DEMCAL_SIMD_KERNEL(void, step_loose_pair_groups, (const BondBatchContext& c, const std::uint32_t* pairs, std::size_t groups),
-                   (c, pairs, groups), loose_pair_groups)
+// At every level, as step_four_parallel_bonds.
+DEMCAL_SIMD_KERNEL(void, step_four_loose_pairs, (const BondBatchContext& c, const std::uint32_t* k4), (c, k4),
+                   four_loose_pairs)
 
 }  // namespace dem::detail

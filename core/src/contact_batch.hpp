@@ -12,15 +12,16 @@
 
 namespace dem::detail {
 
-/// The pairs pairs[0 .. 4 groups), none with an engaged bond, four at a time: a pair whose spheres do
-/// not overlap gets zero force, torques and shear history, as in the scalar step.
-void step_loose_pair_groups(const BondBatchContext& c, const std::uint32_t* pairs, std::size_t groups);
+/// Four pairs of the list, none with an engaged bond: a pair whose spheres do not overlap gets zero
+/// force, torques and shear history, as in the scalar step.
+void step_four_loose_pairs(const BondBatchContext& c, const std::uint32_t* k4);
 
 /// Steps pairs[0 .. count) in groups of four, the last count % 4 through `scalar_pair`.
 template <class ScalarPair>
 void step_loose_pairs(const BondBatchContext& c, const std::uint32_t* pairs, std::size_t count, ScalarPair&& scalar_pair) {
-  step_loose_pair_groups(c, pairs, count / 4);
-  for (std::size_t k = count / 4 * 4; k < count; ++k) scalar_pair(pairs[k]);
+  std::size_t g = 0;
+  for (; g + 4 <= count; g += 4) step_four_loose_pairs(c, pairs + g);
+  for (; g < count; ++g) scalar_pair(pairs[g]);
 }
 
 }  // namespace dem::detail

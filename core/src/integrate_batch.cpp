@@ -60,7 +60,7 @@ template <class T>
 [[gnu::always_inline]] inline V damped4(V f, V v, V alpha) {
   const M one = reinterpret_cast<M>(all(1.0));
   const V sign = reinterpret_cast<V>((v > all(0.0)) & one) - reinterpret_cast<V>((v < all(0.0)) & one);
-  return f - alpha * fabs_lanes(f) * sign;
+  return f - alpha * fabs4(f) * sign;
 }
 [[gnu::always_inline]] inline Flat damped4(const Flat& f, const Flat& v, V alpha) {
   return {damped4(f.a, v.a, alpha), damped4(f.b, v.b, alpha), damped4(f.c, v.c, alpha)};
@@ -75,7 +75,6 @@ template <class T>
 }
 
 // advance_particles at one instruction-set level (simd_dispatch.hpp).
-template <SimdLevel>
 [[gnu::always_inline]] inline void advance_four_at_a_time(const IntegrateContext& c, std::size_t begin, std::size_t end,
                                                           IntegrateExtremes& x) {
   const double dt = c.dt_s;
@@ -133,7 +132,7 @@ template <SimdLevel>
 
 }  // namespace
 
-// At every level, as step_parallel_bond_groups.
+// At every level, as step_four_parallel_bonds.
 DEMCAL_SIMD_KERNEL(void, advance_particles,
                    (const IntegrateContext& c, std::size_t begin, std::size_t end, IntegrateExtremes& x),
                    (c, begin, end, x), advance_four_at_a_time)

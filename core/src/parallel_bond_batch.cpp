@@ -27,83 +27,82 @@ static_assert(sizeof(BondState) == 8 * sizeof(double) && offsetof(BondState, she
               offsetof(BondState, bend_moment_nm) == 5 * sizeof(double));
 static_assert(sizeof(BondStrength) == 2 * sizeof(double) && offsetof(BondStrength, cohesion_pa) == sizeof(double));
 
-// What a group of bonds carries into the step: constants, strengths, rest distance and state.
-template <class T>
+// What a group of four bonds carries into the step: constants, strengths, rest distance and state.
 struct BondLanes {
-  T kn_area, ks_area, kn_inertia, ks_polar, inv_area, r_over_i, r_over_j, contact_kn;
-  T tensile, cohesion, rest, mt;
-  W3T<T> fs, mb;
+  V kn_area, ks_area, kn_inertia, ks_polar, inv_area, r_over_i, r_over_j, contact_kn;
+  V tensile, cohesion, rest, mt;
+  W3 fs, mb;
 };
 
-// Any four bonds b0 .. b3: each lane's constants and state as two rows of four doubles, transposed
-// in registers (the same values as lane-by-lane loads; four consecutive bonds are the usual group,
-// as pairs and bonds are both in (i, j) order, and then the rows are contiguous).
-[[gnu::always_inline]] inline void load_lanes(const bond::ParallelBondModel& model, const bond::BondTable& table,
-                                              const std::uint32_t* bb, BondLanes<V>& o) {
-  const double* k[4];
-  const double* st[4];
-  for (int l = 0; l < 4; ++l) k[l] = &model.constants[bb[l]].kn_area, st[l] = &model.state[bb[l]].normal_force_n;
-  V r0 = load4(k[0]), r1 = load4(k[1]), r2 = load4(k[2]), r3 = load4(k[3]);
+// Four consecutive bonds b .. b + 3 (the usual group: pairs and bonds are both in (i, j) order):
+// contiguous loads transposed in registers, the same values as the lane-by-lane loads.
+[[gnu::always_inline]] inline BondLanes load_consecutive(const bond::ParallelBondModel& model, const bond::BondTable& table, std::uint32_t b) {
+  BondLanes o;
+  const double* k = &model.constants[b].kn_area;
+  V r0 = load4(k), r1 = load4(k + 8), r2 = load4(k + 16), r3 = load4(k + 24);
   transpose4(r0, r1, r2, r3);
   o.kn_area = r0, o.ks_area = r1, o.kn_inertia = r2, o.ks_polar = r3;
-  r0 = load4(k[0] + 4), r1 = load4(k[1] + 4), r2 = load4(k[2] + 4), r3 = load4(k[3] + 4);
+  r0 = load4(k + 4), r1 = load4(k + 12), r2 = load4(k + 20), r3 = load4(k + 28);
   transpose4(r0, r1, r2, r3);
   o.inv_area = r0, o.r_over_i = r1, o.r_over_j = r2, o.contact_kn = r3;
-  const double* g[4];
-  for (int l = 0; l < 4; ++l) g[l] = &model.strength[bb[l]].tensile_pa;
-  const V2 g0 = load2(g[0]), g1 = load2(g[1]), g2 = load2(g[2]), g3 = load2(g[3]);  // {tensile, cohesion}
-  o.tensile = V{g0[0], g1[0], g2[0], g3[0]};
-  o.cohesion = V{g0[1], g1[1], g2[1], g3[1]};
-  const bool consecutive = bb[1] == bb[0] + 1 && bb[2] == bb[0] + 2 && bb[3] == bb[0] + 3;
-  o.rest = consecutive ? load4(table.rest_distance_m.data() + bb[0]) : gather(table.rest_distance_m.data(), bb);
-  r0 = load4(st[0]), r1 = load4(st[1]), r2 = load4(st[2]), r3 = load4(st[3]);
+  const double* g = &model.strength[b].tensile_pa;
+  const V g0 = load4(g), g1 = load4(g + 4);  // t0 c0 t1 c1 | t2 c2 t3 c3
+  o.tensile = __builtin_shuffle(g0, g1, M{0, 2, 4, 6});
+  o.cohesion = __builtin_shuffle(g0, g1, M{1, 3, 5, 7});
+  o.rest = load4(table.rest_distance_m.data() + b);
+  const double* st = &model.state[b].normal_force_n;
+  r0 = load4(st), r1 = load4(st + 8), r2 = load4(st + 16), r3 = load4(st + 24);
   transpose4(r0, r1, r2, r3);  // r0: normal force (recomputed, not read)
   o.fs = {r1, r2, r3};
-  r0 = load4(st[0] + 4), r1 = load4(st[1] + 4), r2 = load4(st[2] + 4), r3 = load4(st[3] + 4);
+  r0 = load4(st + 4), r1 = load4(st + 12), r2 = load4(st + 20), r3 = load4(st + 28);
   transpose4(r0, r1, r2, r3);
   o.mt = r0, o.mb = {r1, r2, r3};
-}
-// Eight bonds as two groups of four.
-[[gnu::always_inline]] inline void load_lanes(const bond::ParallelBondModel& model, const bond::BondTable& table,
-                                              const std::uint32_t* bb, BondLanes<V8>& o) {
-  BondLanes<V> a{}, b{};
-  load_lanes(model, table, bb, a), load_lanes(model, table, bb + 4, b);
-  o = {cat(a.kn_area, b.kn_area),   cat(a.ks_area, b.ks_area),   cat(a.kn_inertia, b.kn_inertia),
-       cat(a.ks_polar, b.ks_polar), cat(a.inv_area, b.inv_area), cat(a.r_over_i, b.r_over_i),
-       cat(a.r_over_j, b.r_over_j), cat(a.contact_kn, b.contact_kn), cat(a.tensile, b.tensile),
-       cat(a.cohesion, b.cohesion), cat(a.rest, b.rest),         cat(a.mt, b.mt),
-       cat(a.fs, b.fs),             cat(a.mb, b.mb)};
+  return o;
 }
 
-// The new state of four intact bonds, transposed back and stored as rows.
-[[gnu::always_inline]] inline void store_lanes(bond::ParallelBondModel& model, const std::uint32_t* bb, V fnb, const W3& fs, V mt,
-                                               const W3& mb) {
-  double* st[4];
-  for (int l = 0; l < 4; ++l) st[l] = &model.state[bb[l]].normal_force_n;
+// Any four bonds, lane by lane.
+[[gnu::always_inline]] inline BondLanes load_scattered(const bond::ParallelBondModel& model, const bond::BondTable& table, const Idx& bb) {
+  BondLanes o;
+  const auto& k_of = model.constants;
+  auto field = [&](double BondConstants::*m) { return V{k_of[bb[0]].*m, k_of[bb[1]].*m, k_of[bb[2]].*m, k_of[bb[3]].*m}; };
+  o.kn_area = field(&BondConstants::kn_area), o.ks_area = field(&BondConstants::ks_area);
+  o.kn_inertia = field(&BondConstants::kn_inertia), o.ks_polar = field(&BondConstants::ks_polar);
+  o.inv_area = field(&BondConstants::inv_area), o.r_over_i = field(&BondConstants::radius_over_inertia);
+  o.r_over_j = field(&BondConstants::radius_over_polar), o.contact_kn = field(&BondConstants::contact_kn);
+  const auto& sg = model.strength;
+  o.tensile = V{sg[bb[0]].tensile_pa, sg[bb[1]].tensile_pa, sg[bb[2]].tensile_pa, sg[bb[3]].tensile_pa};
+  o.cohesion = V{sg[bb[0]].cohesion_pa, sg[bb[1]].cohesion_pa, sg[bb[2]].cohesion_pa, sg[bb[3]].cohesion_pa};
+  o.rest = gather(table.rest_distance_m.data(), bb);
+  const auto& st = model.state;
+  auto state3 = [&](Vec3 BondState::*m) {
+    return W3{V{(st[bb[0]].*m).x, (st[bb[1]].*m).x, (st[bb[2]].*m).x, (st[bb[3]].*m).x},
+              V{(st[bb[0]].*m).y, (st[bb[1]].*m).y, (st[bb[2]].*m).y, (st[bb[3]].*m).y},
+              V{(st[bb[0]].*m).z, (st[bb[1]].*m).z, (st[bb[2]].*m).z, (st[bb[3]].*m).z}};
+  };
+  o.fs = state3(&BondState::shear_force_n);
+  o.mb = state3(&BondState::bend_moment_nm);
+  o.mt = V{st[bb[0]].twist_moment_nm, st[bb[1]].twist_moment_nm, st[bb[2]].twist_moment_nm, st[bb[3]].twist_moment_nm};
+  return o;
+}
+
+// The new state of four consecutive intact bonds, transposed back and stored as blocks.
+[[gnu::always_inline]] inline void store_consecutive(bond::ParallelBondModel& model, std::uint32_t b, V fnb, const W3& fs, V mt, const W3& mb) {
+  double* st = &model.state[b].normal_force_n;
   V r0 = fnb, r1 = fs.x, r2 = fs.y, r3 = fs.z;
   transpose4(r0, r1, r2, r3);
-  store4(st[0], r0), store4(st[1], r1), store4(st[2], r2), store4(st[3], r3);
+  store4(st, r0), store4(st + 8, r1), store4(st + 16, r2), store4(st + 24, r3);
   r0 = mt, r1 = mb.x, r2 = mb.y, r3 = mb.z;
   transpose4(r0, r1, r2, r3);
-  store4(st[0] + 4, r0), store4(st[1] + 4, r1), store4(st[2] + 4, r2), store4(st[3] + 4, r3);
-}
-[[gnu::always_inline]] inline void store_lanes(bond::ParallelBondModel& model, const std::uint32_t* bb, V8 fnb, const W3x8& fs,
-                                               V8 mt, const W3x8& mb) {
-  store_lanes(model, bb, lo(fnb), lo(fs), lo(mt), lo(mb));
-  store_lanes(model, bb + 4, hi(fnb), hi(fs), hi(mt), hi(mb));
+  store4(st + 4, r0), store4(st + 12, r1), store4(st + 20, r2), store4(st + 28, r3);
 }
 
-// One group of kLanes<T> (four or eight) pairs; returns false (touching nothing) when a lane's
-// bond is not engaged.
-template <class T>
-[[gnu::always_inline]] inline bool parallel_bond_lanes(const BondBatchContext& c, bond::ParallelBondModel& model,
-                                                       bond::BondTable& table, const std::uint32_t* pairs,
+// step_four_parallel_bonds at one instruction-set level (simd_dispatch.hpp).
+[[gnu::always_inline]] inline bool four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel& model,
+                                                       bond::BondTable& table, const std::uint32_t* k4,
                                                        std::vector<bond::BreakEvent>& broken) {
-  using Mask = typename MaskOf<T>::type;
-  constexpr int N = kLanes<T>;
-  std::uint32_t kk[N], ii[N], jj[N], bb[N];
-  for (int l = 0; l < N; ++l) {
-    const std::uint32_t k = pairs[l];
+  Idx kk, ii, jj, bb;
+  for (int l = 0; l < 4; ++l) {
+    const std::uint32_t k = k4[l];
     const std::int32_t b = c.bond_of[k];
     if (b < 0 || !table.engaged[static_cast<std::size_t>(b)]) return false;
     kk[l] = k;
@@ -111,65 +110,68 @@ template <class T>
     jj[l] = c.pair[k][1];
     bb[l] = static_cast<std::uint32_t>(b);
   }
-  W3T<T> xi, xj, vi, vj, wi, wj;
-  T ri, rj;
-  gather_position(c, ii, xi, ri), gather_position(c, jj, xj, rj);
-  gather_motion(c, ii, vi, wi), gather_motion(c, jj, vj, wj);
-  const T dt = splat<T>(c.dt_s), half = splat<T>(0.5), zero_t = splat<T>(0.0);
-  const W3T<T> zero{};
+  const W3 xi = gather(c.position_m, ii), xj = gather(c.position_m, jj);
+  const W3 vi = gather(c.velocity_mps, ii), vj = gather(c.velocity_mps, jj);
+  const W3 wi = gather(c.angular_velocity_radps, ii), wj = gather(c.angular_velocity_radps, jj);
+  const V ri = gather(c.radius_m, ii), rj = gather(c.radius_m, jj);
+  const V dt = all(c.dt_s);
+  const W3 zero{};
 
   // contact::pair_geometry (simd4::pair_geometry's operations written out: with that helper and
   // simd4::linear_contact this kernel measured about 4 % slower, BM_DamagedSpecimenStep 242 vs 233 us
   // per step over 10 repetitions; with simd4::linear_contact alone it was level)
-  const W3T<T> d = sub(xj, xi);
-  const T d2 = dot(d, d);
-  const T dist = sqrt_lanes(d2);
-  const W3T<T> n = mul(d, splat<T>(1.0) / dist);
-  const T gap = dist - ri - rj;
-  const T li = ri + half * gap, lj = rj + half * gap;
-  const W3T<T> vc = sub(sub(vj, vi), cross(add(mul(wj, lj), mul(wi, li)), n));
-  const W3T<T> vt = sub(vc, mul(n, dot(vc, n)));
-  const W3T<T> spin = sub(wj, wi);
-  const T spin_dt = (half * dot(add(wi, wj), n)) * dt;
+  const W3 d = sub(xj, xi);
+  const V d2 = dot(d, d);
+  const V dist{std::sqrt(d2[0]), std::sqrt(d2[1]), std::sqrt(d2[2]), std::sqrt(d2[3])};
+  const W3 n = mul(d, all(1.0) / dist);
+  const V gap = dist - ri - rj;
+  const V li = ri + all(0.5) * gap, lj = rj + all(0.5) * gap;
+  const W3 vc = sub(sub(vj, vi), cross(add(mul(wj, lj), mul(wi, li)), n));
+  const W3 vt = sub(vc, mul(n, dot(vc, n)));
+  const W3 spin = sub(wj, wi);
+  const V spin_dt = (all(0.5) * dot(add(wi, wj), n)) * dt;
 
-  // The bonds' constants, strengths and state.
-  BondLanes<T> bl{};
-  load_lanes(model, table, bb, bl);
+  // The bonds' constants, strengths and state (four consecutive bonds: block loads).
+  const bool consecutive = bb[1] == bb[0] + 1 && bb[2] == bb[0] + 2 && bb[3] == bb[0] + 3;
+  const BondLanes bl = consecutive ? load_consecutive(model, table, bb[0]) : load_scattered(model, table, bb);
 
   // contact::linear_contact_force while the bonded pair overlaps (kn cached with the bond)
-  const Mask overlap = lt(gap, zero_t);
-  W3T<T> sh;
-  gather(c.shear_force_n, kk, sh);
-  W3T<T> f = linear_contact(overlap, bl.contact_kn, gap, n, vt, spin_dt, dt, c.contact.stiffness_ratio, c.contact.friction, sh);
+  const M overlap = gap < all(0.0);
+  W3 sh = gather(c.shear_force_n, kk);
+  W3 f = linear_contact(overlap, bl.contact_kn, gap, n, vt, spin_dt, dt, c.contact.stiffness_ratio, c.contact.friction, sh);
   scatter(c.shear_force_n, kk, sh);
 
   // bond::update_bond
-  W3T<T> fs = bl.fs, mb = bl.mb;
-  T mt = bl.mt;
-  const T fnb = bl.kn_area * (dist - bl.rest);
+  const V kn_area = bl.kn_area, ks_area = bl.ks_area, kn_inertia = bl.kn_inertia, ks_polar = bl.ks_polar;
+  const V inv_area = bl.inv_area, r_over_i = bl.r_over_i, r_over_j = bl.r_over_j;
+  const V tensile = bl.tensile, cohesion = bl.cohesion, rest = bl.rest;
+  W3 fs = bl.fs, mb = bl.mb;
+  V mt = bl.mt;
+
+  const V fnb = kn_area * (dist - rest);
   rotate_into_plane(fs, n, spin_dt);
-  fs = add(fs, mul(vt, bl.ks_area * dt));
-  const T twist = dot(spin, n);
-  const W3T<T> bend = sub(spin, mul(n, twist));
-  mt = mt + bl.ks_polar * twist * dt;
+  fs = add(fs, mul(vt, ks_area * dt));
+  const V twist = dot(spin, n);
+  const W3 bend = sub(spin, mul(n, twist));
+  mt = mt + ks_polar * twist * dt;
   rotate_into_plane(mb, n, spin_dt);
-  mb = add(mb, mul(bend, bl.kn_inertia * dt));
-  const T sigma_n = fnb * bl.inv_area;
-  const T beta = splat<T>(model.params.moment_factor);
-  const T bend_room = bl.tensile - sigma_n;
-  const T bend_stress2 = beta * beta * dot(mb, mb) * bl.r_over_i * bl.r_over_i;
-  const Mask tension = le(bend_room, zero_t) | ge(bend_stress2, bend_room * bend_room);
-  const T shear_room = bl.cohesion - sigma_n * splat<T>(model.tan_friction_angle) - beta * fabs_lanes(mt) * bl.r_over_j;
-  const T shear_stress2 = dot(fs, fs) * bl.inv_area * bl.inv_area;
-  const Mask shear = ~tension & (le(shear_room, zero_t) | ge(shear_stress2, shear_room * shear_room));
-  const Mask intact = ~(tension | shear);
+  mb = add(mb, mul(bend, kn_inertia * dt));
+  const V sigma_n = fnb * inv_area;
+  const V beta = all(model.params.moment_factor);
+  const V bend_room = tensile - sigma_n;
+  const V bend_stress2 = beta * beta * dot(mb, mb) * r_over_i * r_over_i;
+  const M tension = (bend_room <= all(0.0)) | (bend_stress2 >= bend_room * bend_room);
+  const V shear_room = cohesion - sigma_n * all(model.tan_friction_angle) - beta * fabs4(mt) * r_over_j;
+  const V shear_stress2 = dot(fs, fs) * inv_area * inv_area;
+  const M shear = ~tension & ((shear_room <= all(0.0)) | (shear_stress2 >= shear_room * shear_room));
+  const M intact = ~(tension | shear);
 
   f = select(intact, add(f, add(mul(n, fnb), fs)), f);
-  const W3T<T> mom = select(intact, add(zero, add(mul(n, mt), mb)), zero);
-  if (!any(~intact)) {
-    store_lanes(model, bb, fnb, fs, mt, mb);
+  const W3 mom = select(intact, add(zero, add(mul(n, mt), mb)), zero);
+  if (consecutive && !any(~intact)) {
+    store_consecutive(model, bb[0], fnb, fs, mt, mb);
   } else {
-    for (int l = 0; l < N; ++l) {
+    for (int l = 0; l < 4; ++l) {
       bond::BondState& s = model.state[bb[l]];
       if (intact[l]) {
         s.normal_force_n = fnb[l];
@@ -190,35 +192,13 @@ template <class T>
   return true;
 }
 
-// The groups' loop at one level: its constants stay in registers, one call per run of groups. The
-// AVX-512 copy steps two groups at once where both are engaged: each lane's operations, the state
-// and break writes and the force additions (lane by lane, in lane order) are those of two groups
-// of four one after the other, so every level gives the same bits.
-template <SimdLevel level>
-[[gnu::always_inline]] inline std::size_t parallel_bond_groups(const BondBatchContext& context, bond::ParallelBondModel& model,
-                                                               bond::BondTable& table, const std::uint32_t* pairs,
-                                                               std::size_t groups, std::vector<bond::BreakEvent>& broken) {
-  const BondBatchContext c = context;  // a local copy: no store in the loop can change it, so its values stay in registers
-  std::size_t g = 0;
-  while (g < groups) {
-    if constexpr (level == SimdLevel::avx512)
-      if (g + 2 <= groups && parallel_bond_lanes<V8>(c, model, table, pairs + 4 * g, broken)) {
-        g += 2;
-        continue;
-      }
-    if (!parallel_bond_lanes<V>(c, model, table, pairs + 4 * g, broken)) break;
-    ++g;
-  }
-  return g;
-}
-
 }  // namespace
 
 // Compiled for AVX-512, AVX2 and the baseline, builds staying -march independent (no FMA at any
 // level: the same roundings).
-DEMCAL_SIMD_KERNEL(std::size_t, step_parallel_bond_groups,
+DEMCAL_SIMD_KERNEL(bool, step_four_parallel_bonds,
                    (const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
-                    const std::uint32_t* pairs, std::size_t groups, std::vector<bond::BreakEvent>& broken),
-                   (c, model, table, pairs, groups, broken), parallel_bond_groups)
+                    const std::uint32_t* k4, std::vector<bond::BreakEvent>& broken),
+                   (c, model, table, k4, broken), four_parallel_bonds)
 
 }  // namespace dem::detail

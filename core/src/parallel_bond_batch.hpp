@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// The step of engaged parallel bonds four at a time, eight in the AVX-512 copy
-/// (core/src/parallel_bond_batch.cpp): the pair kinematics, the linear contact of an overlapping
-/// bonded pair and the bond law of contact/pair_geometry.hpp, contact/linear_contact.hpp and
-/// bond/parallel_bond.hpp, written on vectors of doubles. Every lane performs the same IEEE
-/// operations in the same order as the scalar code (no contraction, no reassociation), so the result
-/// is bit-identical to it; a wide machine only does several pairs with one instruction.
+/// The step of engaged parallel bonds four at a time (core/src/parallel_bond_batch.cpp): the pair
+/// kinematics, the linear contact of an overlapping bonded pair and the bond law of
+/// contact/pair_geometry.hpp, contact/linear_contact.hpp and bond/parallel_bond.hpp, written on
+/// 4-wide vectors of doubles. Every lane performs the same IEEE operations in the same order as the
+/// scalar code (no contraction, no reassociation), so the result is bit-identical to it; a wide
+/// machine only does four pairs with one instruction.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -40,23 +40,19 @@ void step_engaged_parallel_bonds(const BondBatchContext& c, bond::ParallelBondMo
                                  const std::uint32_t* pairs, std::size_t count, std::vector<bond::BreakEvent>& broken,
                                  ScalarPair&& scalar_pair);
 
-/// Steps the pairs pairs[0 .. 4 groups) in groups of four, up to the first group with a lane whose
-/// bond is not engaged (left untouched); returns the number of groups stepped.
-std::size_t step_parallel_bond_groups(const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
-                                      const std::uint32_t* pairs, std::size_t groups,
-                                      std::vector<bond::BreakEvent>& broken);
+/// Four lanes; returns false (touching nothing) when a lane's bond is not engaged.
+bool step_four_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
+                              const std::uint32_t* k4, std::vector<bond::BreakEvent>& broken);
 
 template <class ScalarPair>
 void step_engaged_parallel_bonds(const BondBatchContext& c, bond::ParallelBondModel& model, bond::BondTable& table,
                                  const std::uint32_t* pairs, std::size_t count, std::vector<bond::BreakEvent>& broken,
                                  ScalarPair&& scalar_pair) {
-  const std::size_t groups = count / 4;
-  for (std::size_t g = 0; g < groups; ++g) {
-    g += step_parallel_bond_groups(c, model, table, pairs + 4 * g, groups - g, broken);
-    if (g < groups)
-      for (std::size_t l = 0; l < 4; ++l) scalar_pair(pairs[4 * g + l]);
-  }
-  for (std::size_t k = 4 * groups; k < count; ++k) scalar_pair(pairs[k]);
+  std::size_t g = 0;
+  for (; g + 4 <= count; g += 4)
+    if (!step_four_parallel_bonds(c, model, table, pairs + g, broken))
+      for (std::size_t l = 0; l < 4; ++l) scalar_pair(pairs[g + l]);
+  for (; g < count; ++g) scalar_pair(pairs[g]);
 }
 
 }  // namespace dem::detail

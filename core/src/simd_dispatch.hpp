@@ -12,17 +12,12 @@
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 /// This build compiles the AVX2 and AVX-512 copies (cpu_simd_level() reports only levels that exist).
 #define DEMCAL_SIMD_LEVELS 1
-/// Defines `ret name params`, running `body<level> args` at the level in use: `params` and `args`
-/// are the parenthesised parameter and argument lists, `body` a template on SimdLevel (a level may
-/// take its own path, as the AVX-512 bond kernel's eight lanes).
+/// Defines `ret name params`, running `body args` at the level in use: `params` and `args` are the
+/// parenthesised parameter and argument lists.
 #define DEMCAL_SIMD_KERNEL(ret, name, params, args, body)                                  \
-  __attribute__((target("arch=x86-64-v4"))) static ret name##_avx512 params {                  \
-    return body<::dem::SimdLevel::avx512> args;                                               \
-  }                                                                                          \
-  __attribute__((target("avx2"))) static ret name##_avx2 params {                            \
-    return body<::dem::SimdLevel::avx2> args;                                                 \
-  }                                                                                          \
-  static ret name##_baseline params { return body<::dem::SimdLevel::baseline> args; }        \
+  __attribute__((target("arch=x86-64-v4"))) static ret name##_avx512 params { return body args; } \
+  __attribute__((target("avx2"))) static ret name##_avx2 params { return body args; }            \
+  static ret name##_baseline params { return body args; }                                    \
   ret name params {                                                                          \
     switch (::dem::simd_level()) {                                                           \
       case ::dem::SimdLevel::avx512: return name##_avx512 args;                              \
@@ -33,5 +28,5 @@
   }
 #else
 #define DEMCAL_SIMD_KERNEL(ret, name, params, args, body) \
-  ret name params { return body<::dem::SimdLevel::baseline> args; }
+  ret name params { return body args; }
 #endif

@@ -341,7 +341,7 @@ void System::compute_interactions_with(Model& model) {
   // each thread steps the run of blocks that it then integrates (thread_blocks).
   if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
     // The block's pairs without an engaged bond (contact_batch.cpp), then its engaged parallel bonds
-    // (parallel_bond_batch.cpp), four or eight at a time: the same operations per pair as pair_step.
+    // (parallel_bond_batch.cpp), four at a time: the same operations per pair as pair_step.
     const detail::BondBatchContext ctx{p.position_m.data(), p.velocity_mps.data(), p.angular_velocity_radps.data(),
                                        p.radius_m.data(), pair_.data(), bond_of_.data(), shear_force_.data(),
                                        out, dt, time_s, cp};
