@@ -145,11 +145,10 @@ struct Geometry {
   sh = add(sh, mul(vt, ks * dt));
   const V fs2 = dot(sh, sh), limit = all(friction) * fn;
   const M slip = overlap & (fs2 > limit * limit);
-  if (any(slip)) {
-    V scale{};
-    for (int l = 0; l < 4; ++l) scale[l] = slip[l] ? limit[l] / std::sqrt(fs2[l]) : 1.0;
-    sh = select(slip, mul(sh, scale), sh);
-  }
+  // Branch-free: every lane's cap computed, kept only where the lane slips (a lane that does not slip
+  // may divide by zero here; its value is discarded).
+  const V scale = limit / V{std::sqrt(fs2[0]), std::sqrt(fs2[1]), std::sqrt(fs2[2]), std::sqrt(fs2[3])};
+  sh = select(slip, mul(sh, scale), sh);
   const W3 f = select(overlap, add(zero, sub(sh, mul(n, fn))), zero);
   sh = select(overlap, sh, zero);
   return f;
