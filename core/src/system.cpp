@@ -227,9 +227,8 @@ double System::max_displacement_since_rebuild() const {
 
 // Thread q's run of force blocks starts where the pair count reaches q / nt of the list, so that the
 // runs carry about equal work (blocks of equal particle counts do not: about 53 / 47 at 20,000
-// particles); rebalance_threads() then moves the cuts by measured time. The result of a step does not
-// depend on the split, only its speed does; a thread runs the same blocks in compute_interactions_with
-// and integrate, and so reads what it wrote.
+// particles); rebalance_threads() then moves the cuts by measured time, for the pair pass and for
+// integrate separately. The result of a step does not depend on the split, only its speed does.
 std::size_t System::pair_count_cut(int q, int nt) const {
   const std::size_t nblocks = block_count();
   if (q <= 0) return 0;
@@ -243,50 +242,58 @@ std::size_t System::pair_count_cut(int q, int nt) const {
   return b;
 }
 
-std::array<std::size_t, 2> System::thread_blocks(int t, int nt) const {
+std::array<std::size_t, 2> System::thread_blocks(Phase ph, int t, int nt) const {
   if (nt <= 1) return {0, block_count()};
   const auto q = static_cast<std::size_t>(t);
-  if (thread_cut_.size() == static_cast<std::size_t>(nt) + 1 && thread_cut_.back() == block_count())
-    return {thread_cut_[q], thread_cut_[q + 1]};
+  const auto& cut = thread_cut_[ph];
+  if (cut.size() == static_cast<std::size_t>(nt) + 1 && cut.back() == block_count()) return {cut[q], cut[q + 1]};
   return {pair_count_cut(t, nt), pair_count_cut(t + 1, nt)};
 }
 
 // The cuts for nt threads: kept while the block count and nt stay (rebuilds do not move them),
-// otherwise made from the pair counts.
+// otherwise made from the pair counts, the same for both phases.
 void System::prepare_thread_cuts(int nt) {
   const auto size = static_cast<std::size_t>(nt) + 1;
-  if (thread_cut_.size() != size || thread_cut_.back() != block_count()) {
-    thread_cut_.resize(size);
-    for (int q = 0; q <= nt; ++q) thread_cut_[static_cast<std::size_t>(q)] = pair_count_cut(q, nt);
+  if (thread_cut_[kPairPass].size() != size || thread_cut_[kPairPass].back() != block_count()) {
+    for (auto& cut : thread_cut_) {
+      cut.resize(size);
+      for (int q = 0; q <= nt; ++q) cut[static_cast<std::size_t>(q)] = pair_count_cut(q, nt);
+    }
     thread_busy_.assign(size - 1, {});
     balance_steps_ = 0;
   }
 }
 
-// Every 16 steps, each cut moves one block toward the thread that was busier, when their busy times
-// differ by more than 1.2 of that thread's time per block (the move then narrows the gap): the two
-// vCPUs of this project's VM ran the same 1-thread step 27 % apart (18 December 2026), which an equal
-// split of the work leaves as idle time on the faster one.
+// Every 16 steps, each cut of each phase moves one block toward the thread that was busier in that
+// phase, when their busy times differ by more than 1.2 of that thread's time per block (the move then
+// narrows the gap): the two vCPUs of this project's VM ran the same 1-thread step 27 % apart (18
+// December 2026), which an equal split of the work leaves as idle time on the faster one. The phases
+// are balanced apart because a barrier ends each: at 20,000 particles on 2 threads, one cut for both
+// left the second thread integrating 2x longer than the first (the particles that the first thread's
+// pairs read it receives from the other core) while the first was the slower in the pair pass.
 void System::rebalance_threads() {
   const std::size_t nt = thread_busy_.size();
   if (nt < 2 || ++balance_steps_ < 16) return;
   balance_steps_ = 0;
-  for (std::size_t q = 1; q < nt; ++q) {
-    const double ta = thread_busy_[q - 1][0], tb = thread_busy_[q][0];
-    const std::size_t na = thread_cut_[q] - thread_cut_[q - 1], nb = thread_cut_[q + 1] - thread_cut_[q];
-    if (tb > ta && nb > 1 && tb - ta > 1.2 * tb / static_cast<double>(nb)) {
-      ++thread_cut_[q];
-    } else if (ta > tb && na > 1 && ta - tb > 1.2 * ta / static_cast<double>(na)) {
-      --thread_cut_[q];
+  for (const Phase ph : {kPairPass, kIntegrate}) {
+    auto& cut = thread_cut_[ph];
+    for (std::size_t q = 1; q < nt; ++q) {
+      const double ta = thread_busy_[q - 1][ph], tb = thread_busy_[q][ph];
+      const std::size_t na = cut[q] - cut[q - 1], nb = cut[q + 1] - cut[q];
+      if (tb > ta && nb > 1 && tb - ta > 1.2 * tb / static_cast<double>(nb)) {
+        ++cut[q];
+      } else if (ta > tb && na > 1 && ta - tb > 1.2 * ta / static_cast<double>(na)) {
+        --cut[q];
+      }
     }
   }
   for (auto& b : thread_busy_) b = {};
 }
 
-// The calling thread's time on its blocks since `started` (omp_get_wtime), for rebalance_threads().
-void System::note_busy(double started) {
+// The calling thread's time on its blocks of phase ph since `started` (omp_get_wtime).
+void System::note_busy(Phase ph, double started) {
   const auto q = static_cast<std::size_t>(omp_get_thread_num());
-  if (q < thread_busy_.size()) thread_busy_[q][0] += omp_get_wtime() - started;
+  if (q < thread_busy_.size()) thread_busy_[q][ph] += omp_get_wtime() - started;
 }
 
 void System::compute_interactions() {
@@ -338,7 +345,9 @@ void System::compute_interactions_with(Model& model) {
             cross(g.normal * g.lever_j_m, f) - mom);
   };
   // Any block may run on any thread (each writes only its own sums, pairs and slots, system.hpp);
-  // each thread steps the run of blocks that it then integrates (thread_blocks).
+  // each thread steps its run of blocks (thread_blocks), the first thread the walls before its own
+  // (they read only the positions and velocities, and write their own sums; a serial pass after this
+  // one was 2.6 % of a 2-thread step at 20,000 particles, and twice its 1-thread time).
   if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
     // The block's pairs without an engaged bond (contact_batch.cpp), then its engaged parallel bonds
     // (parallel_bond_batch.cpp), four at a time: the same operations per pair as pair_step.
@@ -349,7 +358,8 @@ void System::compute_interactions_with(Model& model) {
     {
       const double started = omp_get_wtime();
       std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
-      const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
+      if (omp_get_thread_num() == 0) compute_walls();
+      const auto [first, last] = thread_blocks(kPairPass, omp_get_thread_num(), omp_get_num_threads());
       for (std::size_t blk = first; blk < last; ++blk) {
         clear_block(blk);
         detail::step_loose_pairs(ctx, loose_pairs_.data() + loose_block_begin_[blk],
@@ -359,7 +369,7 @@ void System::compute_interactions_with(Model& model) {
                                             bonded_block_begin_[blk + 1] - bonded_block_begin_[blk], my_broken,
                                             [&](std::uint32_t k) { pair_step(k, my_broken); });
       }
-      note_busy(started);
+      note_busy(kPairPass, started);
     }
   } else {
 #pragma omp parallel num_threads(nthreads) if (nthreads > 1)
@@ -367,12 +377,13 @@ void System::compute_interactions_with(Model& model) {
       // This thread's break records, looked up once per step rather than once per bonded pair.
       const double started = omp_get_wtime();
       std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
-      const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
+      if (omp_get_thread_num() == 0) compute_walls();
+      const auto [first, last] = thread_blocks(kPairPass, omp_get_thread_num(), omp_get_num_threads());
       for (std::size_t blk = first; blk < last; ++blk) {
         clear_block(blk);
         for (std::size_t k = pair_block_begin_[blk]; k < pair_block_begin_[blk + 1]; ++k) pair_step(k, my_broken);
       }
-      note_busy(started);
+      note_busy(kPairPass, started);
     }
   }
   std::size_t nb = 0;
@@ -494,18 +505,18 @@ bool System::integrate() {
   double vmax2 = 0.0;  // max |v|^2 over the particles
   int fast = 0;        // some particle may have moved more than 10 % of its radius (checked below)
   const int nthreads = threads_used();
-  // By force blocks, split among the threads as compute_interactions_with splits them, so that each
-  // thread reads the sums it has just made; four particles at a time (integrate_batch.cpp).
+  // By force blocks, split among the threads by the integrate cuts (rebalance_threads); four particles
+  // at a time (integrate_batch.cpp).
 #pragma omp parallel num_threads(nthreads) reduction(max : vmax2) reduction(| : fast) if (nthreads > 1)
   {
     const double started = omp_get_wtime();
     detail::IntegrateExtremes x;
-    const auto [first, last] = thread_blocks(omp_get_thread_num(), omp_get_num_threads());
+    const auto [first, last] = thread_blocks(kIntegrate, omp_get_thread_num(), omp_get_num_threads());
     for (std::size_t blk = first; blk < last; ++blk)
       detail::advance_particles(ctx, block_begin(blk), block_end(blk), x);
     vmax2 = std::max(vmax2, x.vmax2);
     fast |= x.fast;
-    note_busy(started);
+    note_busy(kIntegrate, started);
   }
   // Bound on the largest displacement since the last rebuild (sum of the per-step maxima): cheaper
   // than comparing every position with its value at the rebuild, and never smaller than it.
@@ -554,8 +565,7 @@ bool System::step() {
     }
   }
   prepare_thread_cuts(threads_used());
-  compute_interactions();
-  compute_walls();
+  compute_interactions();  // the walls' forces too (compute_walls, on the first thread)
   if (!integrate()) return false;
   rebalance_threads();
   for (Wall& w : walls) {

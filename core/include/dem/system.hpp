@@ -124,11 +124,13 @@ class System {
   // Particles 0 .. summed_count() have sums of the last step (none before the first; an added one not yet).
   [[nodiscard]] std::size_t summed_count() const { return std::min(accum_.size(), particles.size()); }
   [[nodiscard]] detail::ForceSources force_sources() const;
-  [[nodiscard]] std::array<std::size_t, 2> thread_blocks(int t, int nt) const;  // [first, last) block of thread t
+  // The two threaded phases of a step, each with its own cuts and busy times (below).
+  enum Phase : std::size_t { kPairPass = 0, kIntegrate = 1 };
+  [[nodiscard]] std::array<std::size_t, 2> thread_blocks(Phase ph, int t, int nt) const;  // [first, last) block of thread t
   [[nodiscard]] std::size_t pair_count_cut(int q, int nt) const;
   void prepare_thread_cuts(int nt);
   void rebalance_threads();
-  void note_busy(double started);  // in a parallel region: this thread busy since `started`
+  void note_busy(Phase ph, double started);  // in a parallel region: this thread busy since `started`
   // The force blocks (below): how many, and the particles [block_begin, block_end) of one.
   [[nodiscard]] std::size_t block_count() const { return pair_block_begin_.empty() ? 0 : pair_block_begin_.size() - 1; }
   [[nodiscard]] std::size_t block_begin(std::size_t blk) const { return blk << block_shift_; }
@@ -160,10 +162,11 @@ class System {
   std::vector<Vec3> pair_force_;                    // per pair: the force on i in the last step
   std::vector<std::uint32_t> pair_block_begin_;     // per block (+1): first pair with i in it
   std::vector<std::uint32_t> loose_block_begin_, bonded_block_begin_;  // the same, in the two lists
-  // Thread q runs blocks [thread_cut_[q], thread_cut_[q + 1]); the cuts move by measured busy time
-  // (rebalance_threads), which changes the speed of a step, never its result.
-  std::vector<std::size_t> thread_cut_;
-  std::vector<std::array<double, 8>> thread_busy_;  // per thread (a cache line each): seconds, [0] used
+  // In phase ph, thread q runs blocks [thread_cut_[ph][q], thread_cut_[ph][q + 1]); each phase's cuts
+  // move by its own measured busy times (rebalance_threads), which changes the speed of a step, never
+  // its result: a block's sums are the same whichever thread made them or integrates them.
+  std::array<std::vector<std::size_t>, 2> thread_cut_;
+  std::vector<std::array<double, 8>> thread_busy_;  // per thread (a cache line each): seconds per phase
   unsigned balance_steps_ = 0;
   std::vector<std::vector<std::uint32_t>> wall_candidates_;
   std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per candidate slot (index by particle)
