@@ -21,5 +21,5 @@ target_link_libraries(demcal_cli_commands
   PRIVATE demcal_warnings)
 target_compile_definitions(demcal_cli_commands PRIVATE DEMCAL_VERSION="${PROJECT_VERSION}" DEMCAL_GIT_REV="${DEMCAL_GIT_REV}")
 
-add_executable(demcal main.cpp omp_wait.cpp)
+add_executable(demcal main.cpp heap_policy.cpp omp_wait.cpp)
 target_link_libraries(demcal PRIVATE demcal_cli_commands demcal_warnings)
