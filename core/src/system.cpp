@@ -269,8 +269,9 @@ void System::prepare_thread_cuts(int nt) {
 // narrows the gap): the two vCPUs of this project's VM ran the same 1-thread step 27 % apart (18
 // December 2026), which an equal split of the work leaves as idle time on the faster one. The phases
 // are balanced apart because a barrier ends each: at 20,000 particles on 2 threads, one cut for both
-// left the second thread integrating 2x longer than the first (the particles that the first thread's
-// pairs read it receives from the other core) while the first was the slower in the pair pass.
+// left the second thread integrating 2x longer than the first (presumably the particles that the
+// first thread's pairs read come back from the other core; not measured) while the first was the
+// slower in the pair pass.
 void System::rebalance_threads() {
   const std::size_t nt = thread_busy_.size();
   if (nt < 2 || ++balance_steps_ < 16) return;
