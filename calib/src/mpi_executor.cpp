@@ -10,6 +10,7 @@
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -102,17 +103,21 @@ std::string recv_text(const MPI_Status& probed) {
 
 // What rank 0 prints when the job is stopped under it (a dead worker makes mpirun terminate every
 // rank): one fixed line per rank, written by the dispatcher and read by the signal handler, which
-// may only use write(2).
+// may only use write(2). The handler composes the whole report in a buffer sized up front and writes
+// it with one write(2), as fast as it can: mpirun's SIGKILL may follow its SIGTERM within
+// milliseconds (see on_worker_stop_signal), and a report written line by line was once cut after its
+// first line (CI, 25 Dec 2026).
 constexpr std::size_t kLineBytes = 400;
+constexpr std::size_t kFrameBytes = 512;  // the header and the closing line
 struct InFlight {
   std::vector<std::array<char, kLineBytes>> line;
   std::unique_ptr<std::atomic<int>[]> busy;
+  std::vector<char> report;  // kFrameBytes + ranks * kLineBytes, filled by report_in_flight
   int ranks = 0;
 };
 InFlight* g_in_flight = nullptr;
 
-void write_all(const char* s) {
-  std::size_t n = std::strlen(s);
+void write_all(const char* s, std::size_t n) {
   while (n > 0) {
     const ssize_t w = ::write(STDERR_FILENO, s, n);
     if (w <= 0) return;
@@ -121,23 +126,51 @@ void write_all(const char* s) {
   }
 }
 
+// Appends the NUL-terminated s to buf at *used, never past cap (strlen and memcpy are
+// async-signal-safe, POSIX.1-2016).
+void append(char* buf, std::size_t cap, std::size_t* used, const char* s) {
+  const std::size_t n = std::strlen(s);
+  const std::size_t room = cap - *used;
+  const std::size_t k = n < room ? n : room;
+  std::memcpy(buf + *used, s, k);
+  *used += k;
+}
+
 void report_in_flight(const char* why) {
   if (!g_in_flight) return;
-  write_all(why);
+  char* buf = g_in_flight->report.data();
+  const std::size_t cap = g_in_flight->report.size();
+  std::size_t used = 0;
+  append(buf, cap, &used, why);
   bool any = false;
   for (int r = 1; r < g_in_flight->ranks; ++r) {
     if (!g_in_flight->busy[r].load()) continue;
     any = true;
-    write_all(g_in_flight->line[static_cast<std::size_t>(r)].data());
+    append(buf, cap, &used, g_in_flight->line[static_cast<std::size_t>(r)].data());
   }
-  if (!any) write_all("  no task was in flight\n");
-  write_all("demcal: finished evaluations are in the history file; run the same command again to resume\n");
+  if (!any) append(buf, cap, &used, "  no task was in flight\n");
+  append(buf, cap, &used, "demcal: finished evaluations are in the history file; run the same command again to resume\n");
+  write_all(buf, used);
 }
 
 extern "C" void on_stop_signal(int sig) {
   report_in_flight(sig == SIGTERM ? "demcal: MPI job terminated (SIGTERM; a rank died or the job was cancelled) "
                                     "while these tasks ran; they are lost:\n"
                                   : "demcal: MPI job interrupted while these tasks ran; they are lost:\n");
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+// A worker told to stop dies a moment later than told. Open MPI 4.1's mpirun sends SIGTERM to every
+// rank and SIGKILL as soon as one of them has died of it (the SIGCHLD cuts its 1 s sleep between the
+// two short; seen with strace: 7 ms under load), so a worker dying at once could take rank 0 down
+// before its handler had written which tasks are lost. The grace gives rank 0 that head start; a
+// scancel waits longer than that before its own SIGKILL.
+constexpr long kWorkerGraceNs = 300'000'000;
+extern "C" void on_worker_stop_signal(int sig) {
+  timespec grace{0, kWorkerGraceNs};
+  while (::nanosleep(&grace, &grace) != 0) {
+  }
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -167,6 +200,7 @@ MpiWorld mpi_init() {
 void mpi_worker_loop(int threads_per_run) {
   const MpiWorld w = mpi_init();
   if (w.rank == 0) throw dem::InputError("mpi_worker_loop: rank 0 is the master, not a worker");
+  std::signal(SIGTERM, on_worker_stop_signal);
   for (;;) {
     int flag = 0;
     MPI_Status st;
@@ -313,6 +347,7 @@ MpiExecutor::MpiExecutor(int threads_per_run) : impl_(std::make_unique<Impl>()) 
   impl_->in_flight.ranks = w.size;
   impl_->in_flight.line.resize(static_cast<std::size_t>(w.size));
   impl_->in_flight.busy = std::make_unique<std::atomic<int>[]>(static_cast<std::size_t>(w.size));
+  impl_->in_flight.report.resize(kFrameBytes + static_cast<std::size_t>(w.size) * kLineBytes);
   for (int r = 0; r < w.size; ++r) impl_->in_flight.busy[r].store(0);
   g_in_flight = &impl_->in_flight;
   std::signal(SIGTERM, on_stop_signal);
