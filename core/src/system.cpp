@@ -349,43 +349,40 @@ void System::compute_interactions_with(Model& model) {
   // each thread steps its run of blocks (thread_blocks), the first thread the walls before its own
   // (they read only the positions and velocities, and write their own sums; a serial pass after this
   // one was 2.6 % of a 2-thread step at 20,000 particles, and twice its 1-thread time).
+  // step_block(blk, my_broken) steps the pairs of one block for the installed model.
+  auto pass_over_blocks = [&](auto&& step_block) {
+#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
+    {
+      const double started = omp_get_wtime();
+      // This thread's break records, looked up once per step rather than once per bonded pair.
+      std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
+      if (omp_get_thread_num() == 0) compute_walls();
+      const auto [first, last] = thread_blocks(kPairPass, omp_get_thread_num(), omp_get_num_threads());
+      for (std::size_t blk = first; blk < last; ++blk) {
+        clear_block(blk);
+        step_block(blk, my_broken);
+      }
+      note_busy(kPairPass, started);
+    }
+  };
   if constexpr (std::is_same_v<Model, bond::ParallelBondModel>) {
     // The block's pairs without an engaged bond (contact_batch.cpp), then its engaged parallel bonds
     // (parallel_bond_batch.cpp), four at a time: the same operations per pair as pair_step.
     const detail::BondBatchContext ctx{p.position_m.data(), p.velocity_mps.data(), p.angular_velocity_radps.data(),
                                        p.radius_m.data(), pair_.data(), bond_of_.data(), shear_force_.data(),
                                        out, dt, time_s, cp};
-#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
-    {
-      const double started = omp_get_wtime();
-      std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
-      if (omp_get_thread_num() == 0) compute_walls();
-      const auto [first, last] = thread_blocks(kPairPass, omp_get_thread_num(), omp_get_num_threads());
-      for (std::size_t blk = first; blk < last; ++blk) {
-        clear_block(blk);
-        detail::step_loose_pairs(ctx, loose_pairs_.data() + loose_block_begin_[blk],
-                                 loose_block_begin_[blk + 1] - loose_block_begin_[blk],
-                                 [&](std::uint32_t k) { pair_step(k, my_broken); });
-        detail::step_engaged_parallel_bonds(ctx, model, bonds, bonded_pairs_.data() + bonded_block_begin_[blk],
-                                            bonded_block_begin_[blk + 1] - bonded_block_begin_[blk], my_broken,
-                                            [&](std::uint32_t k) { pair_step(k, my_broken); });
-      }
-      note_busy(kPairPass, started);
-    }
+    pass_over_blocks([&](std::size_t blk, std::vector<BreakEvent>& my_broken) {
+      detail::step_loose_pairs(ctx, loose_pairs_.data() + loose_block_begin_[blk],
+                               loose_block_begin_[blk + 1] - loose_block_begin_[blk],
+                               [&](std::uint32_t k) { pair_step(k, my_broken); });
+      detail::step_engaged_parallel_bonds(ctx, model, bonds, bonded_pairs_.data() + bonded_block_begin_[blk],
+                                          bonded_block_begin_[blk + 1] - bonded_block_begin_[blk], my_broken,
+                                          [&](std::uint32_t k) { pair_step(k, my_broken); });
+    });
   } else {
-#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
-    {
-      // This thread's break records, looked up once per step rather than once per bonded pair.
-      const double started = omp_get_wtime();
-      std::vector<BreakEvent>& my_broken = broken[static_cast<std::size_t>(omp_get_thread_num())];
-      if (omp_get_thread_num() == 0) compute_walls();
-      const auto [first, last] = thread_blocks(kPairPass, omp_get_thread_num(), omp_get_num_threads());
-      for (std::size_t blk = first; blk < last; ++blk) {
-        clear_block(blk);
-        for (std::size_t k = pair_block_begin_[blk]; k < pair_block_begin_[blk + 1]; ++k) pair_step(k, my_broken);
-      }
-      note_busy(kPairPass, started);
-    }
+    pass_over_blocks([&](std::size_t blk, std::vector<BreakEvent>& my_broken) {
+      for (std::size_t k = pair_block_begin_[blk]; k < pair_block_begin_[blk + 1]; ++k) pair_step(k, my_broken);
+    });
   }
   std::size_t nb = 0;
   for (const auto& v : broken) nb += v.size();
